@@ -282,20 +282,29 @@ def verify_collisions(
     """Collision check of the sampled trajectory with Coal (arms against arms and the body).
 
     Penetration is judged on ``level`` ("mesh": the original collision meshes; "hull": their
-    convex hulls, conservative, and so too strict for concave body links such as the PR2's
-    base). The metrics carry the minimum distance per pair group [m].
+    convex proxies, conservative). The metrics carry the minimum distance per pair group [m]
+    and when it occurs [s]; on meshes, also the proxies' minima and penetration count (the
+    mesh check queries the proxies first).
 
     Returns:
         The ``collisions`` check and its metrics.
 
     """
     from optgesture.collision import check_trajectory
+    from optgesture.collision.check import subsample
 
-    times = np.asarray(times, float)
-    stride = max(1, int(np.floor((1.0 / rate) / float(np.max(np.diff(times))) + 1e-9)))
-    keep = np.unique(np.r_[np.arange(0, len(times), stride), len(times) - 1])  # end included
-    rep = check_trajectory(robot, times[keep], np.asarray(positions)[keep], rate=rate, level=level)
+    times, positions = subsample(times, positions, rate)
+    rep = check_trajectory(robot, times, positions, rate=rate, level=level)
     metrics = {f"min_distance_{g.replace('-', '_')}_m": m.distance for g, m in rep.minima.items()}
+    metrics.update({f"min_time_{g.replace('-', '_')}_s": m.time for g, m in rep.minima.items()})
+    if level == "mesh":  # the convex proxies, checked on the way (reported, not judged)
+        metrics.update(
+            {
+                f"hull_min_distance_{g.replace('-', '_')}_m": m.distance
+                for g, m in rep.hull_minima.items()
+            }
+        )
+        metrics["hull_penetrations"] = float(len(rep.hull_penetrations))
     if rep.passed:
         closest = min(rep.minima.values(), key=lambda m: m.distance, default=None)
         detail = f"no penetration on {level}es at >= {rep.rate:.0f} Hz" + (

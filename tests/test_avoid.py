@@ -28,6 +28,21 @@ def test_gradient_matches_finite_differences(pr2):
         assert np.abs(g - fd).max() < 1e-6 * max(1.0, np.abs(fd).max())
 
 
+def test_arm_body_gradient_matches_finite_differences(pr2):
+    """A body link moves with no arm joint: only the arm's side of the Jacobian counts."""
+    model = collision_model(pr2)
+    a = pr2.rest.copy()
+    lins = linearize(pr2, model, a[None], np.inf, groups=("arm-body",))
+    lin = min((x for x in lins if np.abs(x.gradient).max() > 1e-3), key=lambda x: x.distance)
+
+    def dist(q):
+        out = linearize(pr2, model, q[None], np.inf, groups=("arm-body",))
+        return next(x.distance for x in out if x.pair == lin.pair)
+
+    fd = np.array([(dist(a + 1e-6 * e) - dist(a - 1e-6 * e)) / 2e-6 for e in np.eye(pr2.nv)])
+    assert np.abs(lin.gradient - fd).max() < 1e-5
+
+
 def test_linearize_reports_only_close_pairs(pr2):
     model = collision_model(pr2)
     far = linearize(pr2, model, pr2.rest[None], activation=0.0)
@@ -45,8 +60,14 @@ def test_slots_keep_the_tightest_rows():
     assert P.reshape(2 * nv, S * (K - 1), order="F")[0, 0] == 1.0
 
 
-# problems whose arms interpenetrate when the optimizer ignores collisions
-CROSSING = ["pr2_box_outline", "pr2_small_ball", "pr2_torus"]
+# problems whose arms interpenetrate (or sink into the body) when the optimizer ignores
+# collisions, with the pair group that penetrates
+CROSSING = [
+    ("pr2_box_outline", "arm-arm"),
+    ("pr2_small_ball", "arm-arm"),
+    ("pr2_torus", "arm-arm"),
+    ("pr2_box_close", "arm-body"),
+]
 
 
 def _solve(name: str, avoid: bool):
@@ -55,8 +76,8 @@ def _solve(name: str, avoid: bool):
     return optgesture.solve(spec_from_dict(data, source=f"{name}.yaml"))
 
 
-@pytest.mark.parametrize("name", CROSSING)
-def test_unaware_solve_penetrates_and_aware_does_not(name):
+@pytest.mark.parametrize(("name", "group"), CROSSING)
+def test_unaware_solve_penetrates_and_aware_does_not(name, group):
     """Both verdicts are re-checked here on the original meshes, independently of the
     pipeline's own verification."""
     unaware, aware = _solve(name, False), _solve(name, True)
@@ -64,8 +85,8 @@ def test_unaware_solve_penetrates_and_aware_does_not(name):
         unaware.robot, unaware.timed.times, unaware.timed.positions, level="mesh"
     )
     good = check_trajectory(aware.robot, aware.timed.times, aware.timed.positions, level="mesh")
-    assert not bad.passed and bad.minima["arm-arm"].distance < 0
-    assert good.passed and good.minima["arm-arm"].distance > 0
+    assert not bad.passed and bad.minima[group].distance < 0
+    assert good.passed and min(m.distance for m in good.minima.values()) > 0
     assert not unaware.verified and [c.name for c in unaware.report.failures] == ["collisions"]
     assert aware.verified, aware.report.summary()
     assert aware.path.stats["collision_iterations"] >= 1

@@ -122,7 +122,9 @@ def test_hulls_contain_their_meshes(pr2_model):
         off = np.array(hull_obj.geometry.offsets())
         assert np.max(V @ N.T + off) <= HULL_TOL, mesh_obj.name  # n.v + o <= 0 inside
         n += 1
-    assert n == 31  # every PR2 link but the stereo camera box is a mesh
+    parts = [o.name for o in g.meshes.geometryObjects if ":part" in o.name]
+    assert n - len(parts) + len({p.split(":")[0] for p in parts}) == 31  # all but the stereo box
+    assert len(parts) >= 4  # the base and the torso are split
 
 
 def test_groups_partition_the_links(pr2_model):
@@ -148,14 +150,17 @@ def test_candidate_and_active_pair_counts(name, arm_arm, arm_body):
     print(f"\n{name}: {s}")
     assert (s["candidates arm-arm"], s["candidates arm-body"]) == (arm_arm, arm_body)
     assert s["active"] + len(model.disabled) == s["candidates"]
-    assert s["disabled always"] >= 2 and s["disabled never"] > 0 and s["disabled config"] == 0
+    assert s["disabled adjacent"] + s["disabled always"] >= 2
+    assert s["disabled never"] > 0 and s["disabled config"] == 0
     assert all(p[:2] not in model.disabled for p in model.pairs)
 
 
-def test_adjacent_pairs_are_always_in_collision(pr2_model):
+def test_adjacent_pairs_are_not_checked(pr2_model):
     for side in "lr":
         reason = pr2_model.disabled[(f"{side}_shoulder_pan_link", "torso_lift_link")]
-        assert reason.startswith("always: hulls in collision in 100.0% of 2000 samples")
+        assert reason.startswith("adjacent")
+        # one joint further is checked: the hull parts of the torso leave room for it
+        assert (f"{side}_shoulder_lift_link", "torso_lift_link", "arm-body") in pr2_model.pairs
     # the forearms can meet: checked
     assert ("l_forearm_link", "r_forearm_link", "arm-arm") in pr2_model.pairs
 

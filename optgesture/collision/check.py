@@ -89,6 +89,10 @@ class CollisionReport:
         minima: per group that has active pairs, its closest approach.
         penetrations: intervals with a signed distance < 0, by start time.
         margin_violations: intervals with a signed distance < margin, by start time.
+        hull_minima: per group, the closest approach of the convex proxies (hulls, hull
+            parts, capsules), which bound the meshes' distances from below.
+        hull_penetrations: intervals in which convex proxies intersect (on meshes, reported,
+            not judged: a proxy is larger than its mesh).
         queries: Coal distance queries made.
         elapsed: wall time of the check [s].
 
@@ -103,6 +107,8 @@ class CollisionReport:
     minima: dict[str, GroupMinimum]
     penetrations: list[Interval] = field(default_factory=list)
     margin_violations: list[Interval] = field(default_factory=list)
+    hull_minima: dict[str, GroupMinimum] = field(default_factory=dict)
+    hull_penetrations: list[Interval] = field(default_factory=list)
     queries: int = 0
     elapsed: float = 0.0
 
@@ -163,6 +169,23 @@ def resample(times: np.ndarray, angles: np.ndarray, rate: float) -> tuple[np.nda
     return grid, np.column_stack(cols)
 
 
+def subsample(times: np.ndarray, angles: np.ndarray, rate: float) -> tuple[np.ndarray, np.ndarray]:
+    """Every k-th sample of a dense trajectory, k as large as keeps >= ``rate`` Hz (end kept).
+
+    Args:
+        times: (T,) increasing sample times [s].
+        angles: (T, nv) joint angles [rad].
+        rate: minimum sampling rate [Hz].
+
+    """
+    times, angles = np.asarray(times, float), np.asarray(angles, float)
+    if len(times) < 2:
+        return times, angles
+    stride = max(1, int(np.floor((1.0 / rate) / float(np.max(np.diff(times))) + 1e-9)))
+    keep = np.unique(np.r_[np.arange(0, len(times), stride), len(times) - 1])
+    return times[keep], angles[keep]
+
+
 def _validate(robot: Robot, times: Any, angles: Any, rate: float, level: str) -> tuple:
     if level not in LEVELS:
         raise UnknownNameError("collision check level", level, "levels are", LEVELS, verb="")
@@ -181,24 +204,64 @@ def _validate(robot: Robot, times: Any, angles: Any, rate: float, level: str) ->
     return t, a
 
 
-def _intervals(
-    per_link: np.ndarray, times: np.ndarray, model: CollisionModel, below: float
-) -> list[Interval]:
-    out = []
-    for c in np.flatnonzero((per_link < below).any(axis=0)):
-        d = per_link[:, c]
-        flag = np.concatenate([[False], d < below, [False]])
-        starts = np.flatnonzero(~flag[:-1] & flag[1:])
-        ends = np.flatnonzero(flag[:-1] & ~flag[1:]) - 1
-        a, b, group = model.pairs[c]
-        for s, e in zip(starts, ends, strict=True):
-            k = s + int(np.argmin(d[s : e + 1]))
-            out.append(
-                Interval(
-                    (a, b), group, float(times[s]), float(times[e]), float(d[k]), float(times[k])
+class _Level:
+    """The distances at one level, with exact group minima (branch and bound)."""
+
+    def __init__(
+        self,
+        model: CollisionModel,
+        Q: np.ndarray,
+        times: np.ndarray,
+        level: str,
+        D: np.ndarray,
+        exact: np.ndarray,
+        lower: np.ndarray,
+    ) -> None:
+        self.model, self.times = model, times
+        dist = model.evaluator
+
+        def evaluate(mask: np.ndarray) -> None:
+            dist.evaluate(Q, model.active, mask, level, D)
+            exact[mask] = True
+
+        group_of = np.array([model.pairs[p][2] for p in model.active_pair], dtype=object)
+        self.minima: dict[str, GroupMinimum] = {}
+        for g in GROUPS:
+            cols = np.flatnonzero(group_of == g)
+            if cols.size == 0:
+                continue
+            refine_minimum(D, exact, lower, cols, evaluate)
+            sub = np.where(exact[:, cols], D[:, cols], np.inf)
+            k, c = np.unravel_index(int(np.argmin(sub)), sub.shape)
+            la, lb, _ = model.pairs[model.active_pair[cols[c]]]
+            self.minima[g] = GroupMinimum(g, float(sub[k, c]), float(times[k]), (la, lb))
+        # geometry pairs are sorted by link pair: the minimum over each run of columns
+        starts = np.flatnonzero(np.diff(model.active_pair, prepend=-1))
+        self.per_link = np.minimum.reduceat(D, starts, axis=1) if len(starts) else D[:, :0]
+
+    def intervals(self, below: float) -> list[Interval]:
+        """Per link pair, the intervals of samples closer than ``below`` [m], by start."""
+        out = []
+        times, per_link = self.times, self.per_link
+        for c in np.flatnonzero((per_link < below).any(axis=0)):
+            d = per_link[:, c]
+            flag = np.concatenate([[False], d < below, [False]])
+            starts = np.flatnonzero(~flag[:-1] & flag[1:])
+            ends = np.flatnonzero(flag[:-1] & ~flag[1:]) - 1
+            a, b, group = self.model.pairs[c]
+            for s, e in zip(starts, ends, strict=True):
+                k = s + int(np.argmin(d[s : e + 1]))
+                out.append(
+                    Interval(
+                        (a, b),
+                        group,
+                        float(times[s]),
+                        float(times[e]),
+                        float(d[k]),
+                        float(times[k]),
+                    )
                 )
-            )
-    return sorted(out, key=lambda iv: (iv.start, iv.pair))
+        return sorted(out, key=lambda iv: (iv.start, iv.pair))
 
 
 def check_trajectory(
@@ -235,27 +298,11 @@ def check_trajectory(
     Q = robot.configurations(a)
     dist = model.evaluator
     queries = dist.queries
-    pairs = model.active
-    D, exact, lower = dist.distances(Q, pairs, model.margin + CULL, level, coherent=True)
-
-    def evaluate(mask: np.ndarray) -> None:
-        dist.evaluate(Q, pairs, mask, level, D)
-        exact[mask] = True
-
-    group_of = np.array([model.pairs[p][2] for p in model.active_pair], dtype=object)
-    minima = {}
-    for g in GROUPS:
-        cols = np.flatnonzero(group_of == g)
-        if cols.size == 0:
-            continue
-        refine_minimum(D, exact, lower, cols, evaluate)
-        sub = np.where(exact[:, cols], D[:, cols], np.inf)
-        k, c = np.unravel_index(int(np.argmin(sub)), sub.shape)
-        la, lb, _ = model.pairs[model.active_pair[cols[c]]]
-        minima[g] = GroupMinimum(g, float(sub[k, c]), float(t[k]), (la, lb))
-    # geometry pairs are sorted by link pair: the minimum over each run of columns
-    starts = np.flatnonzero(np.diff(model.active_pair, prepend=-1))
-    per_link = np.minimum.reduceat(D, starts, axis=1) if len(starts) else D[:, :0]
+    D, exact, lower = dist.distances(
+        Q, model.active, model.margin + CULL, level, coherent=True, mesh_cutoff=model.margin
+    )
+    hull = _Level(model, Q, t, "hull", *dist.last_hull)
+    found = hull if level == "hull" else _Level(model, Q, t, level, D, exact, lower)
     report = CollisionReport(
         robot=robot.name,
         level=level,
@@ -263,9 +310,11 @@ def check_trajectory(
         n_samples=len(t),
         rate=float(1.0 / np.max(np.diff(t))) if len(t) > 1 else float(rate),
         n_pairs={g: sum(p[2] == g for p in model.pairs) for g in GROUPS},
-        minima=minima,
-        penetrations=_intervals(per_link, t, model, 0.0),
-        margin_violations=_intervals(per_link, t, model, model.margin),
+        minima=found.minima,
+        penetrations=found.intervals(0.0),
+        margin_violations=found.intervals(model.margin),
+        hull_minima=hull.minima,
+        hull_penetrations=hull.intervals(0.0),
         queries=dist.queries - queries,
         elapsed=time.perf_counter() - start,
     )

@@ -54,6 +54,7 @@ class PairDistances:
             req.enable_contact = True
             req.num_max_contacts = MAX_CONTACTS
         self.queries = 0
+        self.last_hull: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
     def lower_bounds(self, Q: np.ndarray, pairs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Bounding sphere distances of the pairs, and how far each pair can close per step.
@@ -169,7 +170,13 @@ class PairDistances:
         return D, exact
 
     def distances(
-        self, Q: np.ndarray, pairs: np.ndarray, cutoff: float, level: str, coherent: bool = False
+        self,
+        Q: np.ndarray,
+        pairs: np.ndarray,
+        cutoff: float,
+        level: str,
+        coherent: bool = False,
+        mesh_cutoff: float | None = None,
     ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Distances of the pairs at every configuration, exact wherever below ``cutoff``.
 
@@ -177,21 +184,25 @@ class PairDistances:
             Q: (T, nq) configurations.
             pairs: (P,) indices into the geometry models' collision pairs.
             cutoff: entries whose lower bound is below it are computed by Coal [m].
-            level: "hull" (convex hulls) or "mesh" (original shapes).
+            level: "hull" (convex proxies) or "mesh" (original shapes).
             coherent: the configurations are consecutive samples of a trajectory.
+            mesh_cutoff: on meshes, the cutoff of the mesh queries (default ``cutoff``) [m].
 
         Returns:
             ``(D, exact, lower)``: (T, P) distances [m] (exact where ``exact``, a lower bound
             >= cutoff elsewhere), the mask of exact entries, and the (T, P) lower bounds of
-            the distances at ``level`` [m].
+            the distances at ``level`` [m]. On meshes, :attr:`last_hull` keeps the hull
+            ``(D, exact, lower)`` the mesh queries were culled with.
 
         """
         lower, steps = self.lower_bounds(Q, pairs)
         steps = steps if coherent else None
         D, exact = self.sweep(Q, pairs, lower, steps, cutoff, "hull")
+        self.last_hull = (D, exact, lower)
         if level == "mesh":
             lower = D.copy()  # hull distances bound the mesh distances from below
-            D, exact = self.sweep(Q, pairs, lower, steps, cutoff, "mesh")
+            cut = cutoff if mesh_cutoff is None else mesh_cutoff
+            D, exact = self.sweep(Q, pairs, lower, steps, cut, "mesh")
         return D, exact, lower
 
 

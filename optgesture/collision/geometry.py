@@ -2,9 +2,11 @@
 
 Pinocchio loads the URDF's collision (or, on request, visual) geometry onto the robot's
 *reduced* model, so every shape moves with the arm angles and the locked joints are fixed at
-their config values. Each mesh also gets its convex hull (``coal.Convex``); primitives (boxes,
-cylinders, spheres...) are convex already and are used as they are. The two geometry models,
-``hulls`` and ``meshes``, hold the same objects in the same order; only the mesh shapes differ.
+their config values. Each mesh also gets a convex proxy: its convex hull (``coal.Convex``), or a
+fitted capsule where the config asks for one; a concave body link is first split into parts,
+each a sub-mesh with its own hull. Primitives (boxes, cylinders, spheres...) are convex already
+and are used as they are. The two geometry models, ``hulls`` (the proxies) and ``meshes``, hold
+the same objects in the same order, and every proxy contains its mesh.
 """
 
 from __future__ import annotations
@@ -17,7 +19,8 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from optgesture.errors import RobotConfigError
+from optgesture.collision.decompose import decompose, fit_capsule, hull_volume
+from optgesture.errors import RobotConfigError, UnknownNameError
 from optgesture.robot.model import package_dirs
 
 if TYPE_CHECKING:
@@ -27,6 +30,9 @@ log = logging.getLogger(__name__)
 
 BODY = "body"
 """Group name of the links that no arm moves (torso, head, base...)."""
+
+CAPSULE_RATIO = 1.5
+"""``capsules: auto`` fits a capsule where its volume is at most this many times the hull's."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -131,38 +137,113 @@ def _arm_of_joints(robot: Robot) -> dict[int, str]:
     return owner
 
 
+def mesh_triangles(shape: coal.BVHModelBase) -> np.ndarray:
+    """(m, 3) vertex indices of a BVH mesh's triangles."""
+    tris = [shape.tri_indices(i) for i in range(shape.num_tris)]
+    return np.array([[t[0], t[1], t[2]] for t in tris], dtype=np.int64).reshape(-1, 3)
+
+
+def sub_mesh(vertices: np.ndarray, triangles: np.ndarray) -> coal.BVHModelOBBRSS:
+    """A BVH mesh of some triangles, holding only the vertices they use."""
+    used, local = np.unique(triangles, return_inverse=True)
+    bvh = coal.BVHModelOBBRSS()
+    bvh.beginModel(len(triangles), len(used))
+    bvh.addVertices(np.ascontiguousarray(vertices[used]))
+    bvh.addTriangles(np.ascontiguousarray(local.reshape(-1, 3), dtype=np.int64))
+    bvh.endModel()
+    return bvh
+
+
+def _capsule_links(robot: Robot, arm_links: set[str], source: str) -> set[str] | str:
+    """The links the config asks capsules for ("auto" is resolved per object later)."""
+    wanted = robot.config.collision.capsules
+    if wanted == "auto":
+        return "auto"
+    for i, link in enumerate(wanted):
+        if link not in arm_links:
+            err = UnknownNameError("arm link", link, f"robot {robot.name} has", sorted(arm_links))
+            raise RobotConfigError(source, f"collision.capsules[{i}]", str(err))
+    return set(wanted)
+
+
+def _objects(robot: Robot, meshes: pin.GeometryModel, source: str) -> list[tuple]:
+    """Per final geometry object: ``(mesh object, hull object, group)``."""
+    cfg = robot.config.collision
+    owner = _arm_of_joints(robot)
+    arm_links = {
+        robot.model.frames[o.parentFrame].name
+        for o in meshes.geometryObjects
+        if owner[o.parentJoint] != BODY
+    }
+    capsules = _capsule_links(robot, arm_links, source)
+    out = []
+    for obj in meshes.geometryObjects:
+        group, link = owner[obj.parentJoint], robot.model.frames[obj.parentFrame].name
+        pts = mesh_vertices(obj.geometry)
+        if pts is None:  # a primitive: convex already
+            out.append((obj, pin.GeometryObject(obj), group))
+            continue
+        if len(pts) < 4 or np.linalg.matrix_rank(pts - pts.mean(axis=0), tol=1e-9) < 3:
+            raise RobotConfigError(
+                source, "urdf", f"the mesh of geometry '{obj.name}' is flat or empty"
+            )
+        tris = mesh_triangles(obj.geometry)
+        clusters = decompose(pts, tris, cfg.body_parts) if group == BODY else [None]
+        for k, faces in enumerate(clusters):
+            mesh_obj = pin.GeometryObject(obj)
+            if faces is not None and len(clusters) > 1:
+                mesh_obj.name = f"{obj.name}:part{k}"
+                mesh_obj.geometry = sub_mesh(pts, tris[faces])
+            part = mesh_vertices(mesh_obj.geometry)
+            hull_obj = pin.GeometryObject(mesh_obj)
+            hull_obj.geometry = convex_hull(part)
+            if group != BODY and (capsules == "auto" or link in capsules):
+                fit = fit_capsule(part)
+                tight = fit.volume <= CAPSULE_RATIO * (hull_volume(part) or 0.0)
+                if capsules != "auto" or tight:
+                    hull_obj.geometry = fit.shape()
+                    hull_obj.placement = obj.placement * pin.SE3(fit.rotation, fit.centre)
+            out.append((mesh_obj, hull_obj, group))
+    return out
+
+
 def build_geometry(robot: Robot) -> Geometry:
-    """Load a robot's collision geometry and build the hulls and bounding spheres.
+    """Load a robot's collision geometry and build the convex proxies and bounding spheres.
+
+    Each mesh gets its convex hull; a body link's mesh is first split into up to
+    ``collision.body_parts`` parts (:func:`optgesture.collision.decompose.decompose`), each
+    with its sub-mesh and hull; arm links named in ``collision.capsules`` get a fitted capsule
+    instead of the hull. Proxies contain their meshes, so proxy distances bound mesh distances
+    from below.
 
     Args:
         robot: an :class:`optgesture.robot.model.Robot`.
 
     Raises:
-        RobotConfigError: the URDF has no usable geometry, or a mesh cannot be loaded.
+        RobotConfigError: the URDF has no usable geometry, a mesh cannot be loaded, or
+            ``collision.capsules`` names a link that is not on an arm.
 
     """
     source = str(robot.config_path)
-    meshes, kind = _load(robot, source)
-    hulls = meshes.copy()
-    owner = _arm_of_joints(robot)
+    loaded, kind = _load(robot, source)
+    hulls, meshes = pin.GeometryModel(), pin.GeometryModel()
     links, groups, joints, centres, radii = [], [], [], [], []
-    n_hulls = 0
-    for obj_mesh, obj_hull in zip(meshes.geometryObjects, hulls.geometryObjects, strict=True):
-        pts = mesh_vertices(obj_mesh.geometry)
-        if pts is not None:
-            if len(pts) < 4 or np.linalg.matrix_rank(pts - pts.mean(axis=0), tol=1e-9) < 3:
-                raise RobotConfigError(
-                    source, "urdf", f"the mesh of geometry '{obj_mesh.name}' is flat or empty"
-                )
-            obj_hull.geometry = convex_hull(pts)
-            n_hulls += 1
+    for obj_mesh, obj_hull, group in _objects(robot, loaded, source):
+        meshes.addGeometryObject(obj_mesh)
+        hulls.addGeometryObject(obj_hull)
         centre, radius = _bounding_sphere(obj_hull.geometry)
         links.append(robot.model.frames[obj_mesh.parentFrame].name)
-        groups.append(owner[obj_mesh.parentJoint])
+        groups.append(group)
         joints.append(obj_mesh.parentJoint)
-        centres.append(obj_mesh.placement.act(centre))
+        centres.append(obj_hull.placement.act(centre))
         radii.append(radius)
-    log.debug("%s: %d %s geometry objects, %d hulls", robot.name, len(links), kind, n_hulls)
+    log.debug(
+        "%s: %d %s geometry objects from %d in the URDF",
+        robot.name,
+        len(links),
+        kind,
+        len(loaded.geometryObjects),
+    )
     return Geometry(
         hulls=hulls,
         meshes=meshes,

@@ -1,4 +1,4 @@
-"""Linearized collision constraints (TrajOpt style) from Coal distances between arm hulls.
+"""Linearized collision constraints (TrajOpt style) from Coal distances between convex proxies.
 
 At a configuration, the signed distance of two convex hulls and its witness points give the
 distance's gradient with respect to the joint angles (the envelope theorem): with ``n`` the
@@ -7,9 +7,10 @@ unit normal from the first shape to the second and ``p1``, ``p2`` the nearest po
 fixed to its link. The optimizer keeps ``d + g . (theta - theta0) >= margin`` as a linear
 constraint, re-linearized at each outer iteration.
 
-Only arm-arm pairs are linearized: the body links' hulls are far larger than the bodies (the
-PR2's base hull holds the arms at rest), so arm-body constraints would wait for a convex
-decomposition.
+Every active pair is linearized, arm against arm and arm against body. A body link moves with
+no arm joint, so only the arm's side of its Jacobian is non-zero. Concave body links are split
+into convex parts (:mod:`optgesture.collision.decompose`): the PR2 base's single hull would
+hold the arms at rest.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from optgesture.collision.check import GROUPS
 from optgesture.collision.model import CollisionModel
 from optgesture.robot.model import Robot
 
@@ -51,14 +53,31 @@ def _point_jacobian(model: pin.Model, data: pin.Data, joint: int, p: np.ndarray)
     return J[:3] - _skew(p - data.oMi[joint].translation) @ J[3:]
 
 
-def arm_arm_pairs(model: CollisionModel) -> np.ndarray:
-    """Indices (into the hull model's collision pairs) of the active arm-arm geometry pairs."""
-    groups = np.array([model.pairs[k][2] for k in model.active_pair])
-    return np.asarray(model.active)[groups == "arm-arm"]
+def active_pairs(model: CollisionModel, groups: tuple[str, ...] = GROUPS) -> np.ndarray:
+    """Indices (into the hull model's collision pairs) of the active geometry pairs in groups."""
+    of = np.array([model.pairs[k][2] for k in model.active_pair], dtype=object)
+    return np.asarray(model.active)[np.isin(of, groups)]
+
+
+def pairs_of_arm(model: CollisionModel, arm: str, against: set[str]) -> np.ndarray:
+    """Active geometry pairs between one arm and the groups in ``against`` (arms, "body")."""
+    groups = model.geometry.groups
+    out = []
+    for i in np.asarray(model.active).tolist():
+        cp = model.geometry.hulls.collisionPairs[i]
+        a, b = groups[cp.first], groups[cp.second]
+        if (a == arm and b in against) or (b == arm and a in against):
+            out.append(i)
+    return np.array(out, dtype=int)
 
 
 def linearize(
-    robot: Robot, model: CollisionModel, angles: np.ndarray, activation: float
+    robot: Robot,
+    model: CollisionModel,
+    angles: np.ndarray,
+    activation: float,
+    groups: tuple[str, ...] = GROUPS,
+    pairs: np.ndarray | None = None,
 ) -> list[Linearization]:
     """Distances below ``activation`` at each configuration, with their gradients.
 
@@ -67,9 +86,13 @@ def linearize(
         model: its collision model.
         angles: (S, nv) configurations [rad].
         activation: only pairs closer than this are returned [m].
+        groups: the pair groups to linearize ("arm-arm", "arm-body").
+        pairs: the geometry pairs to linearize (indices into the hull model's collision
+            pairs); default: every active pair of ``groups``.
 
     Returns:
-        For each configuration, its closest arm-arm pair below ``activation`` per link pair.
+        For each configuration, per link pair closer than ``activation``, the closest of its
+        geometry pairs.
 
     """
     hulls = model.geometry.hulls
@@ -77,7 +100,7 @@ def linearize(
     for req in gdata.distanceRequests:
         req.enable_signed_distance = True
     data = robot.model.createData()
-    pairs = arm_arm_pairs(model)
+    pairs = active_pairs(model, groups) if pairs is None else np.asarray(pairs, dtype=int)
     joints = model.geometry.joints
     out: list[Linearization] = []
     for s, a in enumerate(np.atleast_2d(angles)):
@@ -109,7 +132,7 @@ def linearize(
 def check_gradient(
     robot: Robot, model: CollisionModel, angles: np.ndarray, step: float = 1e-6
 ) -> tuple[np.ndarray, np.ndarray]:
-    """The analytic gradient of the closest arm-arm hull distance and a finite difference.
+    """The analytic gradient of the closest proxy distance and a finite difference.
 
     For tests: both (nv,) [m/rad]; they agree where the closest pair and its witness features
     do not change within ``step``.

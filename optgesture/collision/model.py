@@ -3,7 +3,8 @@
 Groups: each end-effector's arm is the set of links its arm joints move (the subtree of its
 first arm joint); ``body`` is every other link with collision geometry (torso, head, base...).
 Candidate pairs are every link of one arm against every link of each other arm ("arm-arm")
-and every arm link against every body link ("arm-body"). Random-configuration sampling
+and every arm link against every body link ("arm-body"). As in MoveIt, a link and its parent
+link are not checked ("adjacent"); random-configuration sampling
 (:mod:`optgesture.collision.sampling`) disables the pairs that are always in collision or
 never close; the robot config's ``collision`` section adds disabled pairs and force-enables
 others.
@@ -77,7 +78,7 @@ class CollisionModel:
         for group in ("arm-arm", "arm-body"):
             out[f"candidates {group}"] = sum(p[2] == group for p in self.candidates)
             out[f"active {group}"] = sum(p[2] == group for p in self.pairs)
-        for reason in ("always", "never", "config"):
+        for reason in ("adjacent", "always", "never", "config"):
             out[f"disabled {reason}"] = sum(r.startswith(reason) for r in self.disabled.values())
         return out
 
@@ -122,6 +123,20 @@ def _config_pairs(
             )
         out[cand] = f"collision.{key}[{i}]"
     return out
+
+
+def _parent_link(model: pin.Model, link: str) -> str | None:
+    """The link a link hangs from (through its joint and any fixed frames), or None."""
+    f = model.frames[model.getFrameId(link)].parentFrame
+    while f > 0 and model.frames[f].type != pin.FrameType.BODY:
+        f = model.frames[f].parentFrame
+    return model.frames[f].name if f > 0 else None
+
+
+def adjacent(robot: Robot, a: str, b: str) -> bool:
+    """True when one link is the other's parent in the URDF (one joint between them)."""
+    full = robot.full_model
+    return _parent_link(full, a) == b or _parent_link(full, b) == a
 
 
 def build_collision_model(robot: Robot) -> CollisionModel:
@@ -170,6 +185,8 @@ def build_collision_model(robot: Robot) -> CollisionModel:
             disabled[pair] = f"config: {disable[pair]}"
         elif pair in enable:
             continue
+        elif adjacent(robot, *pair):
+            disabled[pair] = "adjacent: one link is the other's parent"
         elif st["verdict"] == "always":
             disabled[pair] = (
                 f"always: hulls in collision in {100 * st['collision_fraction']:.1f}% of "

@@ -29,7 +29,7 @@ if TYPE_CHECKING:
 
 log = logging.getLogger(__name__)
 
-FORMAT = 1
+FORMAT = 2  # 2: body links decomposed into parts
 SEED = 0
 ALWAYS_FRACTION = 0.95
 NEVER_CLEARANCE = 0.02  # [m] beyond the margin
@@ -50,6 +50,9 @@ def settings(robot: Robot) -> dict[str, Any]:
         "seed": SEED,
         "always_fraction": ALWAYS_FRACTION,
         "never_distance": cfg.margin + NEVER_CLEARANCE,
+        "body_parts": cfg.body_parts,
+        "capsules": cfg.capsules,
+        "format": FORMAT,
     }
 
 

@@ -1,9 +1,14 @@
-"""Arm-arm collision avoidance: an outer loop of linearized Coal distances around the NLP.
+"""Collision avoidance: an outer loop of linearized Coal distances around the NLP.
 
-TrajOpt's scheme: solve, linearize the signed distances of the arms' convex hulls at the knots
+TrajOpt's scheme: solve, linearize the signed distances of the convex proxies (arm against arm
+and against the body's convex parts) at the knots
 and half-way between them (witness points and Jacobians, ``optgesture.collision.linearize``),
 add those below ``target + ACTIVATION`` as linear constraints (slots of the same NLP: no
 rebuild), re-solve warm-started, and repeat until every linearized distance clears the target.
+As in TrajOpt, a trust region bounds each re-solve: a constraint asks for no more improvement
+than a step of :data:`TRUST_RADIUS` along its gradient gives, so a pair whose distance barely
+changes with the joints (a small gradient) closes over several re-solves instead of making one
+infeasible. A re-solve that still fails keeps the last solution; the verification judges it.
 The dense verification on the meshes then judges the result independently.
 """
 
@@ -14,7 +19,8 @@ import logging
 import numpy as np
 
 from optgesture.collision import collision_model
-from optgesture.collision.linearize import arm_arm_pairs, linearize
+from optgesture.collision.linearize import active_pairs, linearize
+from optgesture.errors import SolveError
 from optgesture.goals.goalset import GoalSet
 from optgesture.optimize.solve import JointPath, optimize
 from optgesture.robot.model import Robot
@@ -25,6 +31,7 @@ log = logging.getLogger(__name__)
 MAX_ITERATIONS = 6
 ACTIVATION = 0.02  # [m] pairs closer than target + this are constrained
 TOLERANCE = 1e-3  # [m] a linearized distance this far under the target still counts as met
+TRUST_RADIUS = 0.3  # [rad] the most joint motion one re-solve is asked for, per constraint
 
 
 def avoid_collisions(
@@ -35,8 +42,9 @@ def avoid_collisions(
     step_limit: np.ndarray | None = None,
     midpoints: bool = False,
     fixed: np.ndarray | None = None,
+    pairs: np.ndarray | None = None,
 ) -> JointPath:
-    """Re-solve until the arms' hulls keep ``target`` apart at knots and mid-knots.
+    """Re-solve until the convex proxies keep ``target`` apart at knots and mid-knots.
 
     Args:
         robot: the robot.
@@ -46,6 +54,7 @@ def avoid_collisions(
         step_limit: as for :func:`optimize`.
         midpoints: as for :func:`optimize`.
         fixed: as for :func:`optimize` (the sequential planner's held arms).
+        pairs: the geometry pairs to keep apart (default: every active pair).
 
     Returns:
         The last solution. ``stats["iterations"]`` and ``stats["solve_time"]`` add up the
@@ -55,18 +64,21 @@ def avoid_collisions(
 
     """
     model = collision_model(robot)
-    if not len(arm_arm_pairs(model)):
+    pairs = active_pairs(model) if pairs is None else pairs
+    if not len(pairs):
         return path
     target = settings.collision_distance
     rows: dict[tuple, tuple[int, np.ndarray, np.ndarray, float]] = {}
     stats = dict(path.stats)
     iterations, extra_time, extra_iter = 0, 0.0, 0
     worst = np.inf
+    failed = ""
+    free = None if fixed is None else np.isnan(np.asarray(fixed, float)).any(axis=0)
     for _ in range(MAX_ITERATIONS + 1):
         X = path.angles
         K = len(X)
         samples = np.vstack([X, 0.5 * (X[:-1] + X[1:])])
-        lins = linearize(robot, model, samples, target + ACTIVATION)
+        lins = linearize(robot, model, samples, target + ACTIVATION, pairs=pairs)
         worst = min((lin.distance for lin in lins), default=np.inf)
         if worst >= target - TOLERANCE or iterations == MAX_ITERATIONS:
             break
@@ -77,25 +89,34 @@ def avoid_collisions(
                 wa, wb = (1.0, 0.0) if s < K - 1 else (0.0, 1.0)
             else:
                 k, wa, wb = s - K, 0.5, 0.5
-            lower = target - lin.distance + float(lin.gradient @ samples[s])
+            # trust region: ask no more than a step of TRUST_RADIUS along the gradient
+            g = lin.gradient if free is None else lin.gradient * free
+            need = min(target - lin.distance, TRUST_RADIUS * float(np.linalg.norm(g)))
+            lower = need + float(lin.gradient @ samples[s])
             rows[(k, wa, lin.pair)] = (k, wa * lin.gradient, wb * lin.gradient, lower)
-        path = optimize(
-            robot,
-            goals,
-            settings,
-            step_limit=step_limit,
-            midpoints=midpoints,
-            initial=X,
-            linear_rows=list(rows.values()),
-            fixed=fixed,
-        )
+        try:
+            path = optimize(
+                robot,
+                goals,
+                settings,
+                step_limit=step_limit,
+                midpoints=midpoints,
+                initial=X,
+                linear_rows=list(rows.values()),
+                fixed=fixed,
+            )
+        except SolveError as exc:  # keep the last solution: verification judges it
+            log.warning("collision re-solve %d failed (%s); keeping the last", iterations + 1, exc)
+            failed = str(exc)
+            break
         iterations += 1
         extra_time += path.stats["solve_time"]
         extra_iter += path.stats["iterations"]
-        log.info("collision iteration %d: closest arm hulls %.1f mm", iterations, 1e3 * worst)
+        log.info("collision iteration %d: closest proxies %.1f mm", iterations, 1e3 * worst)
     first_time, first_iter = stats["solve_time"], stats["iterations"]
     stats.update(path.stats)  # status and objective of the last solve
     stats["collision_iterations"] = iterations
+    stats["collision_failure"] = failed
     stats["collision_min_distance_m"] = float(worst)
     stats["collision_solve_time"] = extra_time
     stats["collision_solve_iterations"] = extra_iter

@@ -1,9 +1,9 @@
 """The seed's sequential planner: one end-effector after the other.
 
-The first arm is planned alone (the other arms held at rest, no hand separation, no
-collision constraints). Each next arm is then planned with the earlier arms' knots held fixed,
-as moving obstacles at the same knots: the hand separation and the arm-arm collision
-constraints apply against them. Every arm uses the same NLP as the joint planner, with bounds
+The first arm is planned alone (the other arms held at rest, no hand separation, kept off the
+body only). Each next arm is then planned with the earlier arms' knots held fixed, as moving
+obstacles at the same knots: the hand separation and the collision constraints apply against
+them and the body. Every arm uses the same NLP as the joint planner, with bounds
 holding the arms it is not planning, so both planners produce the same output and are
 verified the same way.
 """
@@ -12,6 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from optgesture.collision import collision_model
+from optgesture.collision.geometry import BODY
+from optgesture.collision.linearize import pairs_of_arm
 from optgesture.goals.goalset import GoalSet
 from optgesture.optimize.avoid import avoid_collisions
 from optgesture.optimize.solve import JointPath, optimize
@@ -50,9 +53,18 @@ def plan_sequential(
         path = optimize(
             robot, goals, opt, step_limit=step_limit, midpoints=midpoints, initial=X, fixed=fixed
         )
-        if avoid and e > 0:
+        if avoid:
+            arm = robot.effector_names[e]
+            against = {BODY, *robot.effector_names[:e]}
             path = avoid_collisions(
-                robot, goals, opt, path, step_limit=step_limit, midpoints=midpoints, fixed=fixed
+                robot,
+                goals,
+                opt,
+                path,
+                step_limit=step_limit,
+                midpoints=midpoints,
+                fixed=fixed,
+                pairs=pairs_of_arm(collision_model(robot), arm, against),
             )
         X = path.angles.copy()
         per_arm.append(

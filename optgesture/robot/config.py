@@ -10,7 +10,7 @@ from __future__ import annotations
 import site
 import sys
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator
@@ -114,6 +114,10 @@ class CollisionConfig(_Strict):
         samples: number of random arm configurations used to find the pairs to disable.
         use_visual: when the URDF has no collision geometry, use its visual geometry instead
             (without it, such a URDF is an error).
+        body_parts: the most convex parts a concave body link's mesh is split into (1: its
+            plain convex hull).
+        capsules: arm links whose convex proxy is a fitted capsule instead of the hull, or
+            "auto" (where the capsule is at most 1.5x the hull's volume).
 
     """
 
@@ -122,6 +126,8 @@ class CollisionConfig(_Strict):
     enabled_pairs: list[tuple[str, str]] = []
     samples: Annotated[int, Field(ge=100)] = 2000
     use_visual: bool = False
+    body_parts: Annotated[int, Field(ge=1, le=64)] = 8
+    capsules: list[str] | Literal["auto"] = []
 
 
 class RobotConfig(_Strict):

@@ -1,0 +1,13 @@
+# A box (30 cm) held close in front of the PR2, low: tracing its bottom face brings the
+# forearms down onto the top of the base. Without collision avoidance
+# (optimization.avoid_collisions: false) the right forearm sinks 13 cm into the base (Coal, on
+# the meshes); with it the arms keep off the convex parts of the base and the torso.
+name: pr2_box_close
+robot: pr2
+object:
+  primitive: box
+  size: 0.30                 # [m] edge
+  centre: [0.35, 0.0, 0.55]  # [m]
+sampling:
+  mode: surface
+  n: 24
