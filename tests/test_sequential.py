@@ -54,3 +54,23 @@ def test_joint_tracks_at_least_as_well(both):
     joint, seq = both
     err = lambda r: sum(t["position_error_mm"] for t in r.report.targets)  # noqa: E731
     assert err(joint) <= err(seq) + 1e-6
+
+
+def test_first_arm_is_kept_off_the_body():
+    """Planned alone, the PR2's left elbow dips to 0.8 mm of the base's convex parts on the
+    ball; the trust-region re-solves lift it (a plain linearized constraint, asking 1.1 rad of
+    the elbow at 9 mm per rad, made the NLP infeasible)."""
+    seq = solve("pr2_ball", "sequential")
+    assert seq.verified, seq.report.summary()
+    assert seq.path.stats["collision_failure"] == ""
+    mesh = check_trajectory(seq.robot, seq.timed.times, seq.timed.positions, level="mesh")
+    assert mesh.passed and mesh.minima["arm-body"].distance > 0
+
+
+def test_a_failed_re_solve_is_reported_not_hidden():
+    """On the torus the first arm leaves the second no room: the re-solve is infeasible, the
+    last solution is kept, and verification fails it on the meshes."""
+    seq = solve("pr2_torus", "sequential")
+    assert "Infeasible" in seq.path.stats["collision_failure"]
+    assert not seq.verified
+    assert "collisions" in [c.name for c in seq.report.failures]
