@@ -7,6 +7,7 @@ spec's content are re-raised as :class:`SpecError` naming the file and the YAML 
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 from dataclasses import dataclass
 from pathlib import Path
@@ -14,11 +15,17 @@ from pathlib import Path
 import numpy as np
 
 from optgesture.goals import GoalSet
+from optgesture.legibility.cost import ImageTerm, image_term
+from optgesture.legibility.fidelity import shape_points
+from optgesture.legibility.metrics import legibility_metrics
+from optgesture.legibility.viewers import Audience
 from optgesture.optimize.avoid import avoid_collisions
+from optgesture.optimize.problem import knot_map
 from optgesture.optimize.sequential import plan_sequential
 from optgesture.optimize.solve import JointPath, optimize
 from optgesture.prepare import (
     PlacedObject,
+    audience_of,
     effector_sides,
     make_goals,
     mirror_plane,
@@ -61,6 +68,7 @@ class Result:
         path: the optimized joint path at the knots.
         timed: the retimed trajectory.
         report: the verification report.
+        audience: the viewers.
 
     """
 
@@ -72,6 +80,7 @@ class Result:
     path: JointPath
     timed: TimedPath
     report: Report
+    audience: Audience | None = None
 
     @property
     def verified(self) -> bool:
@@ -102,27 +111,56 @@ def solve(spec: LoadedSpec | str | Path) -> Result:
     s = loaded.spec
     robot = resolve_robot(loaded)
     obj = place_object(loaded, robot)
+    audience = audience_of(loaded, robot, obj)
+    if s.sampling.view_direction is None:  # resolved: the output's spec names the direction
+        sampling = s.sampling.model_copy(update={"view_direction": tuple(audience.direction)})
+        s = s.model_copy(update={"sampling": sampling})
+        loaded = dataclasses.replace(loaded, spec=s)
     samples = sample_object(loaded, obj, robot)
     goals = make_goals(loaded, robot, obj, samples)  # also checks the knots against the tuples
     K = s.optimization.knots or goals.n_tuples
     step = None
     if s.timing.duration is not None:
         step = robot.velocity_limits * s.timing.duration / max(K - 1, 1)
-    path, timed, report = _solve_with_retries(loaded, robot, goals, step)
+    image = None
+    leg = s.legibility
+    if leg.weight > 0 or leg.chord_weight > 0:
+        kt = knot_map(goals.n_tuples, K)
+        image = image_term(
+            audience,
+            goals.positions,
+            kt,
+            K,
+            leg.weight * s.optimization.weights.position,
+            leg.chord_weight,
+            depth_only=True,
+        )
+    path, timed, report = _solve_with_retries(loaded, robot, goals, step, image)
+    metrics = dict(report.metrics)
+    checks = list(report.checks)
     if s.verify.collisions != "off":
-        check, metrics = verify_collisions(
+        check, found = verify_collisions(
             robot, timed.times, timed.positions, s.verify.collisions, s.verify.collision_rate
         )
-        report = Report((*report.checks, check), report.targets, {**report.metrics, **metrics})
+        checks.append(check)
+        metrics.update(found)
+    shape = shape_points(obj.mesh, obj.T_base_object, s.sampling.mode, audience.direction)
+    stroke = (float(timed.times[0]), float(timed.times[-1]))
+    metrics.update(legibility_metrics(robot, audience, timed.times, timed.positions, stroke, shape))
+    report = Report(tuple(checks), report.targets, metrics)
     log.info("%s: %s", loaded.name, report.summary())
-    return Result(loaded, robot, obj, samples, goals, path, timed, report)
+    return Result(loaded, robot, obj, samples, goals, path, timed, report, audience)
 
 
 MAX_ATTEMPTS = 3
 
 
 def _solve_with_retries(
-    loaded: LoadedSpec, robot: Robot, goals: GoalSet, step: np.ndarray | None
+    loaded: LoadedSpec,
+    robot: Robot,
+    goals: GoalSet,
+    step: np.ndarray | None,
+    image: ImageTerm | None = None,
 ) -> tuple[JointPath, TimedPath, Report]:
     """Optimize, retime, verify; re-solve while what failed between knots can be tightened.
 
@@ -141,16 +179,22 @@ def _solve_with_retries(
     for attempt in range(1, MAX_ATTEMPTS + 1):
         avoid = opt.avoid_collisions and loaded.spec.verify.collisions != "off"
         if opt.planner == "sequential":
-            path = plan_sequential(robot, goals, opt, step, midpoints, previous, avoid)
+            path = plan_sequential(robot, goals, opt, step, midpoints, previous, avoid, image)
         else:
             path = optimize(
-                robot, goals, opt, step_limit=step, midpoints=midpoints, initial=previous
+                robot,
+                goals,
+                opt,
+                step_limit=step,
+                midpoints=midpoints,
+                initial=previous,
+                image=image,
             )
             if avoid:
                 path = avoid_collisions(
-                    robot, goals, opt, path, step_limit=step, midpoints=midpoints
+                    robot, goals, opt, path, step_limit=step, midpoints=midpoints, image=image
                 )
-        timed, report = _retime_and_verify(loaded, robot, goals, path, opt)
+        timed, report = _retime_and_verify(loaded, robot, goals, path, opt, image)
         attempts.append(
             {
                 "separation_margin": opt.separation_margin,
@@ -186,7 +230,12 @@ def _solve_with_retries(
 
 
 def _retime_and_verify(
-    loaded: LoadedSpec, robot: Robot, goals: GoalSet, path: JointPath, opt: OptimizationSpec
+    loaded: LoadedSpec,
+    robot: Robot,
+    goals: GoalSet,
+    path: JointPath,
+    opt: OptimizationSpec,
+    image: ImageTerm | None = None,
 ) -> tuple[TimedPath, Report]:
     s = loaded.spec
     timed = retime(
@@ -213,5 +262,6 @@ def _retime_and_verify(
         requested_duration=s.timing.duration,
         rate=s.verify.rate,
         separation_target=dmin + opt.separation_margin,
+        image_projectors=image.goal_projectors if image is not None and image.weight else None,
     )
     return timed, report

@@ -24,6 +24,8 @@ from optgesture.errors import (
 )
 from optgesture.goals import GoalSet, build_goalset
 from optgesture.goals.goalset import GoalError
+from optgesture.legibility.viewers import FRONT, Audience, make_audience
+from optgesture.legibility.visibility import inside_robot
 from optgesture.robot.model import Robot, load_robot
 from optgesture.robot.reach import unreachable
 from optgesture.shapes import PRIMITIVES, Samples, load_mesh, make_primitive, normalize, sample
@@ -118,14 +120,51 @@ def mirror_plane(robot: Robot, obj: PlacedObject) -> tuple[np.ndarray, np.ndarra
     return point, normal
 
 
+def audience_of(loaded: LoadedSpec, robot: Robot, obj: PlacedObject) -> Audience:
+    """The spec's viewers, looking at the placed object; checked against object and robot.
+
+    Raises:
+        SpecError: a viewer inside the object or inside the robot (the key names it).
+
+    """
+    cfg = robot.config
+    default = cfg.viewer
+    if default is None:
+        default = np.asarray(cfg.gesture_space.centre) + [FRONT, 0.0, 0.0]
+    centre = obj.T_base_object[:3, 3]
+    audience = make_audience(loaded.spec.audience, loaded.source, centre, obj.size, default)
+    for v in audience.viewers:
+        link = inside_robot(robot, v.eye)
+        if link is not None:
+            raise SpecError(
+                loaded.source,
+                v.key,
+                f"viewer at {np.round(v.eye, 3).tolist()} is inside the robot (link {link})",
+            )
+    return audience
+
+
+def view_direction(loaded: LoadedSpec, robot: Robot, obj: PlacedObject) -> np.ndarray:
+    """``sampling.view_direction``, or the audience's direction when it is not set."""
+    given = loaded.spec.sampling.view_direction
+    if given is not None:
+        return np.asarray(given, float)
+    return audience_of(loaded, robot, obj).direction
+
+
 def sample_object(loaded: LoadedSpec, obj: PlacedObject, robot: Robot | None = None) -> Samples:
-    """Sample the object in the spec's mode (outline: as seen from ``view_direction``).
+    """Sample the object in the spec's mode (outline: as seen from the view direction).
 
     With ``sampling.mirror: auto`` and an object that is symmetric about the robot's sagittal
     plane, the samples come in exact mirror pairs, so that the hands trace mirror images.
+    Without a robot, the unset view direction is +x.
     """
     s = loaded.spec.sampling
-    view = obj.T_base_object[:3, :3].T @ np.asarray(s.view_direction)  # into the object frame
+    if robot is not None:
+        direction = view_direction(loaded, robot, obj)
+    else:
+        direction = np.asarray(s.view_direction or (1.0, 0.0, 0.0), float)
+    view = obj.T_base_object[:3, :3].T @ direction  # into the object frame
     plane = None
     if robot is not None and s.mirror == "auto" and s.n % 2 == 0:
         plane = mirror_plane(robot, obj)

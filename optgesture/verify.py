@@ -34,24 +34,8 @@ def _ratio_check(name: str, values: np.ndarray, limits: np.ndarray, names, unit:
 
 
 def _effector_positions(robot: Robot, Q: np.ndarray) -> np.ndarray:
-    """(T, n, 3) end-effector positions in the base frame by Pinocchio.
-
-    Only the joint placements and the tool frames are updated per sample (the base frame does
-    not move with the arms), which keeps a 500 Hz check of a 5 s gesture at ~30 ms.
-    """
-    model = robot.model
-    data = model.createData()
-    qs = robot.configurations(Q)
-    pin.framesForwardKinematics(model, data, qs[0])
-    T_bw = data.oMf[robot.base_frame_id].inverse()
-    R_bw, p_bw = T_bw.rotation, T_bw.translation
-    out = np.empty((Q.shape[0], robot.n_effectors, 3))
-    frames = robot.effector_frame_ids
-    for t, q in enumerate(qs):
-        pin.forwardKinematics(model, data, q)
-        for e, f in enumerate(frames):
-            out[t, e] = pin.updateFramePlacement(model, data, f).translation
-    return out @ R_bw.T + p_bw
+    """(T, n, 3) end-effector positions in the base frame (:meth:`Robot.effector_positions`)."""
+    return robot.effector_positions(Q)
 
 
 def verify(
@@ -68,6 +52,7 @@ def verify(
     requested_duration: float | None,
     rate: float = 500.0,
     separation_target: float | None = None,
+    image_projectors: np.ndarray | None = None,
 ) -> Report:
     """Check a sampled trajectory against the robot's limits and the goals.
 
@@ -89,6 +74,11 @@ def verify(
             be reached: each such goal's tolerance grows by the shortfall, the two hands'
             errors together by the shortfall too (whichever hand gives way), and the goals are
             reported as ``constrained``.
+        image_projectors: (M, n, 3, 3) the viewers' across-the-line-of-sight projectors per
+            goal, when the optimizer weighed errors in the image planes (legibility): a
+            constrained goal may then give way along the lines of sight, and is judged on its
+            image-plane error ``sqrt(e^T Q e)`` (``image_error_mm``; also reported for every
+            goal), the 3D error being reported.
 
     """
     names = robot.joint_names
@@ -186,7 +176,8 @@ def verify(
         T_wb = data.oMf[robot.base_frame_id]
         for e, f in enumerate(robot.effector_frame_ids):
             T_be = T_wb.actInv(data.oMf[f])
-            perr = float(np.linalg.norm(T_be.translation - goals.positions[m, e]))
+            err = T_be.translation - goals.positions[m, e]
+            perr = float(np.linalg.norm(err))
             axis = T_be.rotation @ robot.approach_axes[e]
             c = float(np.clip(axis @ -goals.normals[m, e], -1.0, 1.0))
             targets.append(
@@ -201,29 +192,36 @@ def verify(
                     "tolerance_mm": position_tol_mm + 1e3 * float(allowance[m, e]),
                 }
             )
+            judged = 1e3 * perr
+            if image_projectors is not None:
+                img = 1e3 * float(np.sqrt(max(err @ image_projectors[m, e] @ err, 0.0)))
+                targets[-1]["image_error_mm"] = img
+                if allowance[m, e] > 0:
+                    judged = img
+            targets[-1]["judged_error_mm"] = judged
     pe = np.array([t["position_error_mm"] for t in targets])
     oe = np.array([t["orientation_error_deg"] for t in targets])
-    bad = [t for t in targets if t["position_error_mm"] > t["tolerance_mm"]]
+    bad = [t for t in targets if t["judged_error_mm"] > t["tolerance_mm"]]
     # the hands of a constrained tuple share the shortfall: whichever gives way, their errors
     # together stay within it (plus each one's tolerance)
     if n == 2:
         for m in range(goals.n_tuples):
             pair = targets[2 * m : 2 * m + 2]
             if pair[0]["constrained"]:
-                total = pair[0]["position_error_mm"] + pair[1]["position_error_mm"]
+                total = pair[0]["judged_error_mm"] + pair[1]["judged_error_mm"]
                 budget = 2 * position_tol_mm + 1e3 * float(allowance[m, 0])
                 if total > budget:
                     bad += [t for t in pair if t not in bad]
     free = [t["position_error_mm"] for t in targets if not t["constrained"]]
     n_con = len(targets) - len(free)
     free_max = max(free) if free else 0.0
-    worst = max(targets, key=lambda t: t["position_error_mm"] / t["tolerance_mm"])
+    worst = max(targets, key=lambda t: t["judged_error_mm"] / t["tolerance_mm"])
     listed = ", ".join(f"{t['end_effector']} #{t['tuple']}" for t in bad[:6])
     checks.append(
         Check(
             "position_tracking",
             not bad,
-            worst["position_error_mm"],
+            worst["judged_error_mm"],
             worst["tolerance_mm"],
             f"max error {free_max:.3f} mm at the {len(free)} free targets (tolerance "
             f"{position_tol_mm:g} mm); {n_con} targets constrained by the hand separation; "

@@ -61,7 +61,7 @@ def test_defaults_fill_in():
     assert spec.object.size is None and spec.object.centre is None
     assert spec.object.rotation_deg == (0.0, 0.0, 0.0)
     s = spec.sampling
-    assert (s.mode, s.n, s.seed, s.view_direction) == ("surface", 32, 0, (1.0, 0.0, 0.0))
+    assert (s.mode, s.n, s.seed, s.view_direction) == ("surface", 32, 0, None)  # audience's
     g = spec.goals
     assert (g.grouping, g.tuples, g.order) == ("auto", None, "auto")
     o = spec.optimization

@@ -305,6 +305,25 @@ BAD_INPUTS: tuple[BadInput, ...] = (
         ("32 of 32 targets", "left #0", "right #0", "and 27 more"),
         error=UnreachableTargetsError,
     ),
+    BadInput(
+        "viewer_inside_the_object",
+        SPHERE + "audience:\n  viewers:\n    - position: [0.62, 0.0, 0.80]\n",
+        "audience.viewers[0].position",
+        ("inside the object",),
+    ),
+    BadInput(
+        "viewer_inside_the_robot",
+        SPHERE + "audience:\n  viewers:\n"
+        "    - position: [2.0, 0.0, 1.5]\n    - position: [0.0, 0.0, 0.2]\n",
+        "audience.viewers[1].position",
+        ("inside the robot", "base_link"),
+    ),
+    BadInput(
+        "legibility_weight_over_one",
+        SPHERE + "legibility: {weight: 1.5}\n",
+        "legibility.weight",
+        ("1.5",),
+    ),
 )
 
 

@@ -15,6 +15,7 @@ The dense verification on the meshes then judges the result independently.
 from __future__ import annotations
 
 import logging
+from typing import Any
 
 import numpy as np
 
@@ -43,6 +44,7 @@ def avoid_collisions(
     midpoints: bool = False,
     fixed: np.ndarray | None = None,
     pairs: np.ndarray | None = None,
+    image: Any = None,
 ) -> JointPath:
     """Re-solve until the convex proxies keep ``target`` apart at knots and mid-knots.
 
@@ -55,6 +57,7 @@ def avoid_collisions(
         midpoints: as for :func:`optimize`.
         fixed: as for :func:`optimize` (the sequential planner's held arms).
         pairs: the geometry pairs to keep apart (default: every active pair).
+        image: as for :func:`optimize` (the viewers' image-plane term).
 
     Returns:
         The last solution. ``stats["iterations"]`` and ``stats["solve_time"]`` add up the
@@ -104,6 +107,7 @@ def avoid_collisions(
                 initial=X,
                 linear_rows=list(rows.values()),
                 fixed=fixed,
+                image=image,
             )
         except SolveError as exc:  # keep the last solution: verification judges it
             log.warning("collision re-solve %d failed (%s); keeping the last", iterations + 1, exc)

@@ -62,6 +62,10 @@ class Structure:
         jit: whether the NLP's functions are compiled to C (cached on disk).
         collision_slots: linear constraint slots per knot segment, for linearized collision
             distances (``a . theta_k + b . theta_k+1 >= lower``; a, b, lower given per solve).
+        image_plane: whether the viewers' image-plane term of the goals is in the cost
+            (:mod:`optgesture.legibility.cost`; its matrices are parameters).
+        image_chords: whether the mid-knot chord term is too (forward kinematics half-way
+            between knots: about 3x the Hessian's cost).
 
     """
 
@@ -74,6 +78,8 @@ class Structure:
     midpoints: bool = False
     jit: bool = False
     collision_slots: int = 0
+    image_plane: bool = False
+    image_chords: bool = False
 
     @property
     def n_tuples(self) -> int:
@@ -168,11 +174,34 @@ def build(robot: Robot, structure: Structure, options: dict | None = None) -> Tr
         J += w["acceleration"] * ca.sumsqr(ddX) / (K - 2)
     J += w["rest"] * ca.sumsqr(X - ca.repmat(P_rest, 1, K)) / K
 
+    mid_fk = []
+    if (n > 1 and structure.midpoints) or structure.image_chords:
+        mid_fk = [fk(0.5 * (X[:, k] + X[:, k + 1])) for k in range(K - 1)]
+    P_img = ca.SX.sym("p_img", 0, 1)
+    if structure.image_plane:
+        # the viewers' image planes: goal errors and mid-knot chord errors, across the lines
+        # of sight (projectors and chord points are parameters)
+        P_Qg = ca.SX.sym("p_qg", 9, M * n)
+        P_mid = ca.SX.sym("p_mid", 3, (K - 1) * n)
+        P_Qm = ca.SX.sym("p_qm", 9, (K - 1) * n)
+        P_wimg = ca.SX.sym("p_wimg", 2)  # goals, chords
+        img, chord = 0, 0
+        for m, k in enumerate(structure.knot_of_tuple):
+            for e in range(n):
+                d = knot_fk[k][2 * e] - P_pos[:, m * n + e]
+                img += ca.dot(d, ca.reshape(P_Qg[:, m * n + e], 3, 3) @ d) / n_goals
+        for k in range(K - 1 if structure.image_chords else 0):
+            for e in range(n):
+                d = mid_fk[k][2 * e] - P_mid[:, k * n + e]
+                chord += ca.dot(d, ca.reshape(P_Qm[:, k * n + e], 3, 3) @ d) / ((K - 1) * n)
+        J += P_wimg[0] * img + P_wimg[1] * chord
+        P_img = ca.vertcat(ca.vec(P_Qg), ca.vec(P_mid), ca.vec(P_Qm), P_wimg)
+
     # separation at the knots and half-way between them (angles averaged: the spline through
     # the knots passes close to that mid-point, and verification re-checks densely)
     sep_fk = list(knot_fk)
     if n > 1 and structure.midpoints:
-        sep_fk += [fk(0.5 * (X[:, k] + X[:, k + 1])) for k in range(K - 1)]
+        sep_fk += mid_fk
     g = []
     for out in sep_fk:
         for a in range(n):
@@ -189,13 +218,14 @@ def build(robot: Robot, structure: Structure, options: dict | None = None) -> Tr
         for j in range(S)
     ]
     g_all = ca.vertcat(*g, steps, *rows)
-    P = ca.vertcat(ca.vec(P_pos), ca.vec(P_ori), P_w, P_rest, P_dmin, ca.vec(P_col))
-    nlp = {"x": ca.vec(X), "p": P, "f": J, "g": g_all}
+    P = ca.vertcat(ca.vec(P_pos), ca.vec(P_ori), P_w, P_rest, P_dmin, ca.vec(P_col), P_img)
+    x = ca.vec(X)
+    nlp = {"x": x, "p": P, "f": J, "g": g_all}
     ipopt = dict(IPOPT_DEFAULTS)
     ipopt.update(options or {})
     cached = False
     if structure.jit:
-        solver, cached = compiled_solver("gesture", nlp["x"], P, J, g_all, ipopt)
+        solver, cached = compiled_solver("gesture", x, P, J, g_all, ipopt)
     else:
         solver = ca.nlpsol(
             "gesture", "ipopt", nlp, {"expand": True, "print_time": False, "ipopt": ipopt}
@@ -215,6 +245,30 @@ def _cached(robot: Robot, structure: Structure, opts: tuple) -> Transcription:
 def get_transcription(robot: Robot, structure: Structure, options: dict | None = None):
     """The NLP for a structure, built once and reused (an in-process cache of 32 solvers)."""
     return _cached(robot, structure, tuple(sorted((options or {}).items())))
+
+
+def pack_image(tr: Transcription, term) -> np.ndarray:
+    """The image-plane block of the parameter vector (empty without the term).
+
+    Args:
+        tr: the transcription.
+        term: an :class:`optgesture.legibility.cost.ImageTerm`, or None.
+
+    """
+    if not tr.structure.image_plane:
+        return np.zeros(0)
+    M, n, K = tr.structure.n_tuples, tr.structure.n_effectors, tr.structure.knots
+    qg = np.asarray(term.goal_matrices, float).reshape(M * n, 9).T
+    mid = np.asarray(term.mid_targets, float).reshape((K - 1) * n, 3).T
+    qm = np.asarray(term.mid_projectors, float).reshape((K - 1) * n, 9).T
+    return np.concatenate(
+        [
+            qg.ravel(order="F"),
+            mid.ravel(order="F"),
+            qm.ravel(order="F"),
+            [term.weight, term.chord_weight],
+        ]
+    )
 
 
 def pack_parameters(

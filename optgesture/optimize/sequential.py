@@ -10,6 +10,8 @@ verified the same way.
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from optgesture.collision import collision_model
@@ -30,6 +32,7 @@ def plan_sequential(
     midpoints: bool = False,
     initial: np.ndarray | None = None,
     avoid: bool = True,
+    image: Any = None,
 ) -> JointPath:
     """Plan the arms one after the other (see the module docstring).
 
@@ -51,7 +54,14 @@ def plan_sequential(
                 update={"min_effector_distance": 0.0, "separation_margin": 0.0}
             )
         path = optimize(
-            robot, goals, opt, step_limit=step_limit, midpoints=midpoints, initial=X, fixed=fixed
+            robot,
+            goals,
+            opt,
+            step_limit=step_limit,
+            midpoints=midpoints,
+            initial=X,
+            fixed=fixed,
+            image=image,
         )
         if avoid:
             arm = robot.effector_names[e]
@@ -65,6 +75,7 @@ def plan_sequential(
                 midpoints=midpoints,
                 fixed=fixed,
                 pairs=pairs_of_arm(collision_model(robot), arm, against),
+                image=image,
             )
         X = path.angles.copy()
         per_arm.append(

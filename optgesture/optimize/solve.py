@@ -20,6 +20,7 @@ from optgesture.optimize.problem import (
     Structure,
     get_transcription,
     knot_map,
+    pack_image,
     pack_parameters,
 )
 from optgesture.robot.model import Robot
@@ -102,6 +103,7 @@ def optimize(
     initial: np.ndarray | None = None,
     linear_rows: list[tuple[int, np.ndarray, np.ndarray, float]] | None = None,
     fixed: np.ndarray | None = None,
+    image: Any = None,
 ) -> JointPath:
     """Solve one multi-arm trajectory optimization.
 
@@ -117,6 +119,8 @@ def optimize(
             (beyond that, the ones with the least slack at the initial guess are kept).
         fixed: (K, nv) angles held fixed (lower = upper bound), NaN where free [rad]; the
             sequential planner holds the arms it is not planning.
+        image: the viewers' image-plane term (:class:`optgesture.legibility.cost.ImageTerm`,
+            for this K), or None; a zero weight leaves it out of the NLP.
 
     Returns:
         The joint path at the knots and the solver statistics.
@@ -140,6 +144,8 @@ def optimize(
         midpoints,
         settings.jit,
         COLLISION_SLOTS if linear_rows else 0,
+        image is not None and (image.weight > 0 or image.chord_weight > 0),
+        image is not None and image.chord_weight > 0,
     )
     options = {
         "max_iter": settings.max_iterations,
@@ -173,7 +179,7 @@ def optimize(
     step = np.zeros(0) if step_limit is None else np.asarray(step_limit, float)
     reps = K - 1 if step_limit is not None else 0
     col_p, col_lb = _slots(linear_rows or [], structure.collision_slots, K, robot.nv, X0)
-    p = np.concatenate([p, col_p])
+    p = np.concatenate([p, col_p, pack_image(tr, image)])
     lbg = np.concatenate([np.zeros(tr.n_sep), np.tile(-step, reps), col_lb])
     ubg = np.concatenate(
         [np.full(tr.n_sep, np.inf), np.tile(step, reps), np.full_like(col_lb, np.inf)]

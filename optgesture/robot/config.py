@@ -146,6 +146,8 @@ class RobotConfig(_Strict):
         sagittal: the left/right symmetry plane.
         min_effector_distance: default minimum distance between end-effectors [m].
         collision: self-collision checking (safety margin, pairs to check).
+        viewer: default viewer eye position, base frame [m]; default 1.5 m in front of the
+            gesture space's centre, at its height.
 
     """
 
@@ -160,6 +162,7 @@ class RobotConfig(_Strict):
     sagittal: SagittalConfig = SagittalConfig()
     min_effector_distance: Annotated[float, Field(ge=0)] = 0.08
     collision: CollisionConfig = CollisionConfig()
+    viewer: tuple[float, float, float] | None = None
 
     @field_validator("end_effectors")
     @classmethod

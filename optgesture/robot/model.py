@@ -147,6 +147,24 @@ class Robot:
         T_world_base = data.oMf[self.base_frame_id]
         return [T_world_base.actInv(data.oMf[f]) for f in self.effector_frame_ids]
 
+    def effector_positions(self, angles: np.ndarray) -> np.ndarray:
+        """(T, n, 3) tool-frame positions in the base frame, from (T, nv) angles [m].
+
+        Only the joint placements and the tool frames are updated per sample (the base frame
+        does not move with the arms): a 500 Hz check of a 5 s gesture takes ~30 ms.
+        """
+        model = self.model
+        data = model.createData()
+        qs = self.configurations(angles)
+        pin.framesForwardKinematics(model, data, qs[0])
+        T_bw = data.oMf[self.base_frame_id].inverse()
+        out = np.empty((len(qs), self.n_effectors, 3))
+        for t, q in enumerate(qs):
+            pin.forwardKinematics(model, data, q)
+            for e, f in enumerate(self.effector_frame_ids):
+                out[t, e] = pin.updateFramePlacement(model, data, f).translation
+        return out @ T_bw.rotation.T + T_bw.translation
+
     def clip(self, angles: np.ndarray) -> np.ndarray:
         """Angles clipped into the joint limits."""
         return np.clip(angles, self.lower, self.upper)

@@ -76,19 +76,22 @@ class SamplingSpec(_Strict):
         n: number of points; a multiple of the number of end-effectors.
         seed: random seed (same seed, same points).
         view_direction: outline mode: direction from the object towards the viewer, in the
-            robot's base frame; default: straight ahead of the robot (+x).
+            robot's base frame; default: towards the audience (the viewers' weighted mean
+            direction; straight ahead, +x, for the default viewer).
 
     """
 
     mode: Literal["surface", "outline"] = "surface"
     n: Annotated[int, Field(ge=1, le=4096), _NO_BOOL] = 32
     seed: Annotated[int, Field(ge=0), _NO_BOOL] = 0
-    view_direction: Vec3 = (1.0, 0.0, 0.0)
+    view_direction: Vec3 | None = None
     mirror: Literal["auto", "off"] = "auto"
 
     @field_validator("view_direction")
     @classmethod
-    def _nonzero(cls, v: Vec3) -> Vec3:
+    def _nonzero(cls, v: Vec3 | None) -> Vec3 | None:
+        if v is None:
+            return None
         n = math.sqrt(sum(c * c for c in v))
         if n < 1e-9:
             raise ValueError("view_direction must be a non-zero vector")
@@ -159,10 +162,10 @@ class OptimizationSpec(_Strict):
             (``acceptable_tol``).
         planner: ``joint`` (one NLP over all arms) or ``sequential`` (the seed's: one arm
             after the other, the earlier arms as moving obstacles).
-        avoid_collisions: keep the arms' convex hulls ``collision_distance`` apart at the
-            knots and half-way between them, by linearized Coal distances re-solved in an
-            outer loop (arm against arm; arm against body waits for convex decompositions).
-        collision_distance: the distance kept between the arms' hulls [m].
+        avoid_collisions: keep the links' convex proxies ``collision_distance`` apart at the
+            knots and half-way between them, arm against arm and arm against body, by
+            linearized Coal distances re-solved in an outer loop.
+        collision_distance: the distance kept between the convex proxies [m].
         jit: compile the NLP to C with the system's C compiler; the first solve of a structure
             compiles for seconds, later ones (in any process) load it from the disk cache.
 
@@ -211,8 +214,8 @@ class VerifySpec(_Strict):
             error is reported but not judged (a hand cannot face every point of a shape).
         rate: rate of the dense limit check [Hz] (>= 100).
         collisions: check the arms against each other and the body with Coal, judging
-            penetration on the collision ``mesh``es, on their convex ``hull``s (too strict
-            for concave body links), or ``off``.
+            penetration on the collision ``mesh``es, on their convex ``hull``s (proxies:
+            hulls, convex parts of concave body links, capsules), or ``off``.
         collision_rate: rate of the collision check [Hz] (>= 100).
 
     """
@@ -222,6 +225,72 @@ class VerifySpec(_Strict):
     collisions: Literal["mesh", "hull", "off"] = "mesh"
     collision_rate: Annotated[float, Field(ge=100.0, le=1000.0)] = 100.0
     rate: Annotated[float, Field(ge=100.0, le=5000.0), _NO_BOOL] = 500.0
+
+
+class ViewerSpec(_Strict):
+    """One viewer (an interaction partner's eyes).
+
+    Attributes:
+        position: eye position in the robot's base frame [m].
+        weight: relative weight in ``audience.combine: weighted``.
+
+    """
+
+    position: Vec3
+    weight: Positive = 1.0
+
+
+class AreaSpec(_Strict):
+    """An audience spread over a horizontal rectangle: a grid of viewers of equal weight.
+
+    Attributes:
+        centre: centre of the rectangle, at eye height, base frame [m].
+        size: its extent along the base frame's x and y [m].
+        n: viewers along x and along y.
+        weight: each viewer's weight.
+
+    """
+
+    centre: Vec3
+    size: tuple[NonNegative, NonNegative]
+    n: tuple[
+        Annotated[int, Field(ge=1, le=16), _NO_BOOL], Annotated[int, Field(ge=1, le=16), _NO_BOOL]
+    ] = (3, 3)
+    weight: Positive = 1.0
+
+
+class AudienceSpec(_Strict):
+    """Who watches the gesture.
+
+    Attributes:
+        viewers: viewer positions; with no viewers and no area, one viewer stands 1.5 m in
+            front of the gesture space (or at the robot config's ``viewer``).
+        area: an audience area, sampled as a grid of viewers (added to ``viewers``).
+        combine: how per-viewer legibility adds up: ``weighted`` (mean by weight) or
+            ``worst`` (the least legible viewer counts).
+
+    """
+
+    viewers: list[ViewerSpec] = []
+    area: AreaSpec | None = None
+    combine: Literal["weighted", "worst"] = "weighted"
+
+
+class LegibilitySpec(_Strict):
+    """Legibility for the audience, in the viewers' image planes.
+
+    Attributes:
+        weight: the share (0 to 1) of the position weight taken off the goals' errors along
+            the viewers' lines of sight: at 0.9, an error the viewers cannot see costs a tenth
+            of one they see, so a hand that cannot reach its goal gives way in depth.
+        chord_weight: weight of the hands' positions half-way between knots against the
+            chord between the neighbouring targets, across the lines of sight [1/m^2]: the
+            stroke between two targets reads as the shape's edge.
+
+    """
+
+    weight: Annotated[float, Field(ge=0, le=1), _NO_BOOL] = 0.0
+    chord_weight: NonNegative = 0.0
 
 
 class GestureSpec(_Strict):
@@ -236,6 +305,8 @@ class GestureSpec(_Strict):
         optimization: the trajectory optimization.
         timing: retiming.
         verify: verification thresholds.
+        audience: the viewers.
+        legibility: legibility cost settings.
 
     """
 
@@ -247,3 +318,5 @@ class GestureSpec(_Strict):
     optimization: OptimizationSpec = OptimizationSpec()
     timing: TimingSpec = TimingSpec()
     verify: VerifySpec = VerifySpec()
+    audience: AudienceSpec = AudienceSpec()
+    legibility: LegibilitySpec = LegibilitySpec()

@@ -1,0 +1,13 @@
+"""Legibility for the viewers: who watches, what they see, and how well the gesture reads.
+
+- :mod:`~optgesture.legibility.viewers`: the audience (viewer eyes and weights) and their
+  perspective image planes;
+- :mod:`~optgesture.legibility.fidelity`: the viewer-projected shape fidelity of a traced path;
+- :mod:`~optgesture.legibility.visibility`: whether each hand is in sight (ray tests against
+  the robot's meshes);
+- :mod:`~optgesture.legibility.cost`: the image-plane tracking term of the optimizer.
+"""
+
+from optgesture.legibility.viewers import Audience, Viewer, make_audience
+
+__all__ = ["Audience", "Viewer", "make_audience"]
