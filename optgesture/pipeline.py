@@ -20,9 +20,8 @@ from optgesture.legibility.fidelity import shape_points
 from optgesture.legibility.metrics import legibility_metrics
 from optgesture.legibility.viewers import Audience
 from optgesture.optimize.avoid import avoid_collisions
-from optgesture.optimize.problem import knot_map
 from optgesture.optimize.sequential import plan_sequential
-from optgesture.optimize.solve import JointPath, optimize
+from optgesture.optimize.solve import JointPath, knot_layout, optimize
 from optgesture.prepare import (
     PlacedObject,
     audience_of,
@@ -32,12 +31,15 @@ from optgesture.prepare import (
     place_object,
     resolve_robot,
     sample_object,
+    speech_of,
 )
+from optgesture.report import Check
 from optgesture.robot.model import Robot
 from optgesture.shapes import Samples
 from optgesture.spec import LoadedSpec, load_spec
 from optgesture.spec.schema import OptimizationSpec
 from optgesture.timing import TimedPath, retime
+from optgesture.timing.phases import SYNC_TOLERANCE, Schedule, schedule, with_phases
 from optgesture.verify import Report, verify, verify_collisions
 
 log = logging.getLogger(__name__)
@@ -69,6 +71,7 @@ class Result:
         timed: the retimed trajectory.
         report: the verification report.
         audience: the viewers.
+        schedule: the phases and sync points (times in the trajectory).
 
     """
 
@@ -81,6 +84,7 @@ class Result:
     timed: TimedPath
     report: Report
     audience: Audience | None = None
+    schedule: Schedule | None = None
 
     @property
     def verified(self) -> bool:
@@ -109,6 +113,7 @@ def solve(spec: LoadedSpec | str | Path) -> Result:
     """
     loaded = spec if isinstance(spec, LoadedSpec) else load_spec(spec)
     s = loaded.spec
+    speech = speech_of(loaded)
     robot = resolve_robot(loaded)
     obj = place_object(loaded, robot)
     audience = audience_of(loaded, robot, obj)
@@ -118,26 +123,29 @@ def solve(spec: LoadedSpec | str | Path) -> Result:
         loaded = dataclasses.replace(loaded, spec=s)
     samples = sample_object(loaded, obj, robot)
     goals = make_goals(loaded, robot, obj, samples)  # also checks the knots against the tuples
-    K = s.optimization.knots or goals.n_tuples
+    K = s.optimization.knots or goals.n_tuples  # the stroke's
     step = None
     if s.timing.duration is not None:
         step = robot.velocity_limits * s.timing.duration / max(K - 1, 1)
+    K_all, _, kt = knot_layout(s.optimization, goals.n_tuples, s.timing.phases)
     image = None
     leg = s.legibility
     if leg.weight > 0 or leg.chord_weight > 0:
-        kt = knot_map(goals.n_tuples, K)
         image = image_term(
             audience,
             goals.positions,
-            kt,
-            K,
+            np.array(kt),
+            K_all,
             leg.weight * s.optimization.weights.position,
             leg.chord_weight,
             depth_only=True,
         )
     path, timed, report = _solve_with_retries(loaded, robot, goals, step, image)
+    target_times = timed.knot_times[path.knot_of_tuple]
+    plan = schedule(timed, _stroke(timed, path), target_times, speech, s.timing.stroke_budget)
     metrics = dict(report.metrics)
-    checks = list(report.checks)
+    metrics.update({f"{k}_s": v for k, v in plan.phases.items()})
+    checks = list(report.checks) + _timing_checks(loaded, plan, target_times, timed)
     if s.verify.collisions != "off":
         check, found = verify_collisions(
             robot, timed.times, timed.positions, s.verify.collisions, s.verify.collision_rate
@@ -145,11 +153,67 @@ def solve(spec: LoadedSpec | str | Path) -> Result:
         checks.append(check)
         metrics.update(found)
     shape = shape_points(obj.mesh, obj.T_base_object, s.sampling.mode, audience.direction)
-    stroke = (float(timed.times[0]), float(timed.times[-1]))
-    metrics.update(legibility_metrics(robot, audience, timed.times, timed.positions, stroke, shape))
+    metrics.update(
+        legibility_metrics(robot, audience, timed.times, timed.positions, plan.stroke, shape)
+    )
     report = Report(tuple(checks), report.targets, metrics)
     log.info("%s: %s", loaded.name, report.summary())
-    return Result(loaded, robot, obj, samples, goals, path, timed, report, audience)
+    return Result(loaded, robot, obj, samples, goals, path, timed, report, audience, plan)
+
+
+def _stroke(timed: TimedPath, path: JointPath) -> tuple[float, float]:
+    """The stroke's start and end: its first and last tuples' times [s]."""
+    kt = path.knot_of_tuple
+    return float(timed.knot_times[kt[0]]), float(timed.knot_times[kt[-1]])
+
+
+def _timing_checks(
+    loaded: LoadedSpec, plan: Schedule, target_times: np.ndarray, timed: TimedPath
+) -> list[Check]:
+    """The stroke's duration (as requested, within its budget) and the keyword sync."""
+    s = loaded.spec.timing
+    out = []
+    length = plan.stroke[1] - plan.stroke[0]
+    if s.phases and s.duration is not None:
+        out.append(
+            Check(
+                "stroke_duration",
+                abs(length - s.duration) <= 1e-6,
+                length,
+                s.duration,
+                f"stroke {length:.3f} s (requested {s.duration:.3f} s; shortest feasible "
+                f"{timed.minimal_duration:.3f} s)",
+            )
+        )
+    if plan.budget is not None:
+        fits = length <= plan.budget + 1e-6
+        verb = "within" if fits else "exceeds"
+        out.append(
+            Check(
+                "stroke_budget",
+                fits,
+                length,
+                plan.budget,
+                f"stroke {length:.3f} s {verb} its budget of {plan.budget:.3f} s",
+            )
+        )
+    if plan.speech is not None and plan.speech_start is not None:
+        onset = plan.speech_start + plan.speech.onset
+        first = float(np.min(target_times))
+        gap = abs(first - onset)
+        word = plan.speech.words[plan.speech.keyword].text
+        out.append(
+            Check(
+                "keyword_sync",
+                gap <= SYNC_TOLERANCE,
+                gap,
+                SYNC_TOLERANCE,
+                f"first target at {first:.3f} s, '{word}' starts at {onset:.3f} s "
+                f"({1e3 * gap:.1f} ms apart; tolerance {1e3 * SYNC_TOLERANCE:.0f} ms); the "
+                f"utterance starts at {plan.speech_start:+.3f} s",
+            )
+        )
+    return out
 
 
 MAX_ATTEMPTS = 3
@@ -173,13 +237,16 @@ def _solve_with_retries(
     in ``path.stats["attempts"]``.
     """
     opt = loaded.spec.optimization
+    phases = loaded.spec.timing.phases
     midpoints = False
     attempts: list[dict] = []
     previous = None
     for attempt in range(1, MAX_ATTEMPTS + 1):
         avoid = opt.avoid_collisions and loaded.spec.verify.collisions != "off"
         if opt.planner == "sequential":
-            path = plan_sequential(robot, goals, opt, step, midpoints, previous, avoid, image)
+            path = plan_sequential(
+                robot, goals, opt, step, midpoints, previous, avoid, image, phases
+            )
         else:
             path = optimize(
                 robot,
@@ -189,10 +256,18 @@ def _solve_with_retries(
                 midpoints=midpoints,
                 initial=previous,
                 image=image,
+                phases=phases,
             )
             if avoid:
                 path = avoid_collisions(
-                    robot, goals, opt, path, step_limit=step, midpoints=midpoints, image=image
+                    robot,
+                    goals,
+                    opt,
+                    path,
+                    step_limit=step,
+                    midpoints=midpoints,
+                    image=image,
+                    phases=phases,
                 )
         timed, report = _retime_and_verify(loaded, robot, goals, path, opt, image)
         attempts.append(
@@ -238,14 +313,28 @@ def _retime_and_verify(
     image: ImageTerm | None = None,
 ) -> tuple[TimedPath, Report]:
     s = loaded.spec
-    timed = retime(
-        path.angles,
-        robot.velocity_limits,
-        robot.acceleration_limits,
-        duration=s.timing.duration,
-        rate=s.timing.rate,
-        interpolation=s.timing.interpolation,
-    )
+    v, a = robot.velocity_limits, robot.acceleration_limits
+    if s.timing.phases:
+        kt = path.knot_of_tuple
+        timed, _ = with_phases(
+            path.angles,
+            int(kt[0]),
+            int(kt[-1]),
+            v,
+            a,
+            s.timing.duration,
+            s.timing.rate,
+            s.timing.interpolation,
+        )
+    else:
+        timed = retime(
+            path.angles,
+            v,
+            a,
+            duration=s.timing.duration,
+            rate=s.timing.rate,
+            interpolation=s.timing.interpolation,
+        )
     dmin = s.optimization.min_effector_distance
     dmin = robot.config.min_effector_distance if dmin is None else dmin
     report = verify(
@@ -259,7 +348,7 @@ def _retime_and_verify(
         position_tol_mm=s.verify.position_mm,
         orientation_tol_deg=s.verify.orientation_deg,
         min_effector_distance=dmin,
-        requested_duration=s.timing.duration,
+        requested_duration=None if s.timing.phases else s.timing.duration,
         rate=s.verify.rate,
         separation_target=dmin + opt.separation_margin,
         image_projectors=image.goal_projectors if image is not None and image.weight else None,

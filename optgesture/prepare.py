@@ -31,6 +31,7 @@ from optgesture.robot.reach import unreachable
 from optgesture.shapes import PRIMITIVES, Samples, load_mesh, make_primitive, normalize, sample
 from optgesture.shapes.symmetry import is_mirror_symmetric, sample_mirrored
 from optgesture.spec import LoadedSpec
+from optgesture.timing.speech import Speech, speech_from_spec
 
 log = logging.getLogger(__name__)
 
@@ -118,6 +119,11 @@ def mirror_plane(robot: Robot, obj: PlacedObject) -> tuple[np.ndarray, np.ndarra
     if not is_mirror_symmetric(obj.mesh, point, normal):
         return None
     return point, normal
+
+
+def speech_of(loaded: LoadedSpec) -> Speech | None:
+    """The spec's speech timing (None without a keyword); errors name ``timing.*`` keys."""
+    return speech_from_spec(loaded.spec.timing, loaded.source)
 
 
 def audience_of(loaded: LoadedSpec, robot: Robot, obj: PlacedObject) -> Audience:

@@ -14,3 +14,8 @@ sampling:
 verify:
   position_mm: 5.0
   orientation_deg: 30.0                # the palms face the outline's edges
+timing:
+  # the stroke alone, as the seed planned it: a collision stress test. With the preparation
+  # and retraction planned in the same NLP (phases: true, the default), the rest knots hold
+  # the arms apart and the unaware solve stays clear.
+  phases: false

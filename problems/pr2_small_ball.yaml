@@ -12,3 +12,8 @@ sampling:
   n: 24
 verify:
   position_mm: 5.0
+timing:
+  # the stroke alone, as the seed planned it: a collision stress test. With the preparation
+  # and retraction planned in the same NLP (phases: true, the default), the rest knots hold
+  # the arms apart and the unaware solve stays clear.
+  phases: false

@@ -94,11 +94,14 @@ def image_term(
         )
     else:
         mids = np.repeat(P[:1], knots - 1, axis=0)
+    Qm = projectors(audience, mids).reshape(knots - 1, n, 3, 3)
+    outside = (half < ks[0]) | (half > ks[-1])  # preparation and retraction: no chords
+    Qm[outside] = 0.0
     return ImageTerm(
         weight=float(weight),
         chord_weight=float(chord_weight),
         goal_projectors=projectors(audience, P).reshape(M, n, 3, 3),
         mid_targets=mids,
-        mid_projectors=projectors(audience, mids).reshape(knots - 1, n, 3, 3),
+        mid_projectors=Qm,
         depth_only=depth_only,
     )

@@ -45,6 +45,7 @@ def avoid_collisions(
     fixed: np.ndarray | None = None,
     pairs: np.ndarray | None = None,
     image: Any = None,
+    phases: bool = False,
 ) -> JointPath:
     """Re-solve until the convex proxies keep ``target`` apart at knots and mid-knots.
 
@@ -58,6 +59,7 @@ def avoid_collisions(
         fixed: as for :func:`optimize` (the sequential planner's held arms).
         pairs: the geometry pairs to keep apart (default: every active pair).
         image: as for :func:`optimize` (the viewers' image-plane term).
+        phases: as for :func:`optimize` (the rest knots at both ends are held).
 
     Returns:
         The last solution. ``stats["iterations"]`` and ``stats["solve_time"]`` add up the
@@ -85,8 +87,15 @@ def avoid_collisions(
         worst = min((lin.distance for lin in lins), default=np.inf)
         if worst >= target - TOLERANCE or iterations == MAX_ITERATIONS:
             break
+        held = np.zeros(K, dtype=bool)  # knots the NLP cannot move: no rows there
+        if phases:
+            held[0] = held[-1] = True
+        if fixed is not None:
+            held |= np.isfinite(np.asarray(fixed, float)).all(axis=1)
         for lin in lins:
             s = lin.sample
+            if (s < K and held[s]) or (s >= K and held[s - K] and held[s - K + 1]):
+                continue
             if s < K:
                 k = min(s, K - 2)
                 wa, wb = (1.0, 0.0) if s < K - 1 else (0.0, 1.0)
@@ -108,6 +117,7 @@ def avoid_collisions(
                 linear_rows=list(rows.values()),
                 fixed=fixed,
                 image=image,
+                phases=phases,
             )
         except SolveError as exc:  # keep the last solution: verification judges it
             log.warning("collision re-solve %d failed (%s); keeping the last", iterations + 1, exc)

@@ -19,7 +19,7 @@ from optgesture.collision.geometry import BODY
 from optgesture.collision.linearize import pairs_of_arm
 from optgesture.goals.goalset import GoalSet
 from optgesture.optimize.avoid import avoid_collisions
-from optgesture.optimize.solve import JointPath, optimize
+from optgesture.optimize.solve import JointPath, knot_layout, optimize
 from optgesture.robot.model import Robot
 from optgesture.spec.schema import OptimizationSpec
 
@@ -33,6 +33,7 @@ def plan_sequential(
     initial: np.ndarray | None = None,
     avoid: bool = True,
     image: Any = None,
+    phases: bool = False,
 ) -> JointPath:
     """Plan the arms one after the other (see the module docstring).
 
@@ -41,7 +42,7 @@ def plan_sequential(
         solve time [s]; ``iterations`` and ``solve_time`` are their sums.
 
     """
-    K = settings.knots or goals.n_tuples
+    K, _, _ = knot_layout(settings, goals.n_tuples, phases)
     X = np.tile(robot.rest, (K, 1)) if initial is None else np.array(initial, float)
     per_arm = []
     path = None
@@ -62,6 +63,7 @@ def plan_sequential(
             initial=X,
             fixed=fixed,
             image=image,
+            phases=phases,
         )
         if avoid:
             arm = robot.effector_names[e]
@@ -76,6 +78,7 @@ def plan_sequential(
                 fixed=fixed,
                 pairs=pairs_of_arm(collision_model(robot), arm, against),
                 image=image,
+                phases=phases,
             )
         X = path.angles.copy()
         per_arm.append(

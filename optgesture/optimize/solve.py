@@ -76,6 +76,19 @@ def initial_guess(
 COLLISION_SLOTS = 4
 
 
+def knot_layout(settings: OptimizationSpec, n_tuples: int, phases: bool) -> tuple[int, int, tuple]:
+    """The knots of a problem: ``(K_total, first stroke knot, knot_of_tuple)``.
+
+    Without phases the stroke's knots are all the knots. With them, the preparation (the
+    rest posture, fixed, then ``phase_knots`` free knots) comes first and the retraction
+    (``phase_knots`` free knots, then rest) last.
+    """
+    K = settings.knots or n_tuples
+    lead = settings.phase_knots + 1 if phases else 0
+    kt = tuple(lead + k for k in knot_map(n_tuples, K))
+    return K + 2 * lead, lead, kt
+
+
 def _slots(
     rows: list[tuple[int, np.ndarray, np.ndarray, float]], S: int, K: int, nv: int, X0: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
@@ -104,6 +117,7 @@ def optimize(
     linear_rows: list[tuple[int, np.ndarray, np.ndarray, float]] | None = None,
     fixed: np.ndarray | None = None,
     image: Any = None,
+    phases: bool = False,
 ) -> JointPath:
     """Solve one multi-arm trajectory optimization.
 
@@ -121,6 +135,8 @@ def optimize(
             sequential planner holds the arms it is not planning.
         image: the viewers' image-plane term (:class:`optgesture.legibility.cost.ImageTerm`,
             for this K), or None; a zero weight leaves it out of the NLP.
+        phases: plan the preparation and the retraction too (:func:`knot_layout`): the
+            first and last knots are held at rest, the step limits leave their segments free.
 
     Returns:
         The joint path at the knots and the solver statistics.
@@ -130,15 +146,17 @@ def optimize(
 
     """
     M, n = goals.n_tuples, goals.n_effectors
-    K = settings.knots or M
-    if K < M:
-        raise SolveError(f"optimization.knots = {K} is fewer than the {M} goal tuples", {})
+    if (settings.knots or M) < M:
+        raise SolveError(
+            f"optimization.knots = {settings.knots} is fewer than the {M} goal tuples", {}
+        )
+    K, lead, kt = knot_layout(settings, M, phases)
     mode = settings.orientation
     structure = Structure(
         str(robot.config_path),
         K,
         n,
-        knot_map(M, K),
+        kt,
         mode,
         step_limit is not None,
         midpoints,
@@ -171,6 +189,12 @@ def optimize(
     margin = np.minimum(settings.limit_margin, 0.25 * (robot.upper - robot.lower))
     lbx = np.tile(robot.lower + margin, K)
     ubx = np.tile(robot.upper - margin, K)
+    if lead:  # the phases start and end at rest
+        held = np.full((K, robot.nv), np.nan)
+        held[0] = held[-1] = robot.rest
+        if fixed is not None:
+            held = np.where(np.isfinite(held), held, np.asarray(fixed, float))
+        fixed = held
     if fixed is not None:
         held = np.asarray(fixed, float).ravel()
         mask = np.isfinite(held)
@@ -178,11 +202,15 @@ def optimize(
     x0 = np.clip(X0.ravel(), lbx, ubx)
     step = np.zeros(0) if step_limit is None else np.asarray(step_limit, float)
     reps = K - 1 if step_limit is not None else 0
+    step_rows = np.tile(step, reps).reshape(reps, -1) if reps else np.zeros((0, 0))
+    if reps and lead:  # the step limits time the stroke; the phases are timed on their own
+        step_rows = step_rows.copy()
+        step_rows[:lead] = step_rows[K - 1 - lead :] = np.inf
     col_p, col_lb = _slots(linear_rows or [], structure.collision_slots, K, robot.nv, X0)
     p = np.concatenate([p, col_p, pack_image(tr, image)])
-    lbg = np.concatenate([np.zeros(tr.n_sep), np.tile(-step, reps), col_lb])
+    lbg = np.concatenate([np.zeros(tr.n_sep), -step_rows.ravel(), col_lb])
     ubg = np.concatenate(
-        [np.full(tr.n_sep, np.inf), np.tile(step, reps), np.full_like(col_lb, np.inf)]
+        [np.full(tr.n_sep, np.inf), step_rows.ravel(), np.full_like(col_lb, np.inf)]
     )
     t0 = time.perf_counter()
     sol = tr.solver(x0=x0, p=p, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
@@ -201,6 +229,7 @@ def optimize(
         "midpoints": midpoints,
         "warm_start_time": t_ws,
         "knots": K,
+        "phase_knots": lead,
     }
     log.info("ipopt %s in %d iterations, %.1f ms", stats["status"], stats["iterations"], 1e3 * dt)
     if not stats["success"]:

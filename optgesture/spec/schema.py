@@ -145,7 +145,11 @@ class OptimizationSpec(_Strict):
     """The trajectory optimization.
 
     Attributes:
-        knots: number of knots; default one per tuple (must be >= the number of tuples).
+        knots: number of knots of the stroke; default one per tuple (>= the number of
+            tuples).
+        phase_knots: free knots of the preparation and of the retraction each, between the
+            rest posture (a fixed knot) and the stroke; planned in the same NLP, so the hands
+            keep apart and off the body on the way too (``timing.phases: false`` drops them).
         weights: cost weights.
         orientation: ``axis`` (approach axis against the normal; roll free), ``full``
             (the whole goal rotation) or ``none``.
@@ -172,6 +176,7 @@ class OptimizationSpec(_Strict):
     """
 
     knots: Annotated[int, Field(ge=2, le=1024), _NO_BOOL] | None = None
+    phase_knots: Annotated[int, Field(ge=0, le=16), _NO_BOOL] = 1
     weights: WeightsSpec = WeightsSpec()
     orientation: Literal["axis", "full", "none"] = "axis"
     min_effector_distance: NonNegative | None = None
@@ -187,11 +192,36 @@ class OptimizationSpec(_Strict):
     collision_distance: Annotated[float, Field(ge=0, le=0.2), _NO_BOOL] = 0.015
 
 
-class TimingSpec(_Strict):
-    """Retiming of the joint path.
+class WordSpec(_Strict):
+    """One word of the utterance, as a TTS engine reports its boundaries.
 
     Attributes:
-        duration: total duration of the gesture [s]; default: as fast as the limits allow.
+        word: the word.
+        start: its onset from the start of the utterance [s].
+        end: its end [s].
+
+    """
+
+    word: str
+    start: NonNegative
+    end: NonNegative
+
+
+class TimingSpec(_Strict):
+    """Retiming of the joint path, its phases, and their timing from speech.
+
+    Attributes:
+        duration: duration of the stroke (the traced shape) [s]; default: as fast as the
+            limits allow (within the stroke budget).
+        phases: add the preparation (rest posture to the first tuple) and the retraction
+            (last tuple back to rest) around the stroke, in the same trajectory.
+        utterance: the sentence the gesture goes with.
+        words: word timings (every word of the utterance, in order); default: estimated
+            from ``utterance`` at ``speaking_rate``.
+        keyword: the word the stroke illustrates: the stroke starts at its onset.
+        speaking_rate: for estimated word timings [words/s].
+        stroke_budget: the longest the stroke may take [s]; default: from the keyword's
+            onset to the end of the utterance (with a keyword), else unbounded.
         rate: sample rate of the output trajectory [Hz].
         interpolation: the joint path between knots: ``cubic`` (C2 spline; it can swing a
             little past the knots, which the re-solves of ``optgesture.pipeline`` correct) or
@@ -201,6 +231,12 @@ class TimingSpec(_Strict):
     """
 
     duration: Positive | None = None
+    phases: bool = True
+    utterance: str | None = None
+    words: list[WordSpec] | None = None
+    keyword: str | None = None
+    speaking_rate: Annotated[float, Field(gt=0, le=10), _NO_BOOL] = 2.5
+    stroke_budget: Positive | None = None
     interpolation: Literal["cubic", "pchip"] = "cubic"
     rate: Annotated[float, Field(ge=100.0, le=2000.0), _NO_BOOL] = 200.0
 

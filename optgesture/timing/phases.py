@@ -1,0 +1,197 @@
+"""Gesture phases in one trajectory: preparation, stroke, retraction; and their schedule.
+
+The stroke (the traced shape, through the optimized knots) is retimed by TOPP-RA as before.
+The preparation runs from the rest posture to the stroke's first knot and the retraction from
+its last knot back to rest, each a straight line in joint space, time-optimal under the same
+limits, starting and ending at rest. The three are sampled together on one uniform grid.
+
+With speech (:mod:`optgesture.timing.speech`), the stroke starts at the keyword's onset: the
+trajectory's time 0 is the start of the preparation, and the utterance starts at
+``speech_start`` in trajectory time (negative: the robot starts speaking first). The sync
+points follow BML 1.0: start, ready (end of the preparation), stroke_start, stroke (the middle
+target), stroke_end, relax (start of the retraction), end.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from optgesture.timing.retime import TimedPath, _frozen, _sample_times, retime
+from optgesture.timing.speech import Speech
+
+SYNC_TOLERANCE = 0.02  # [s] the stroke starts this close to the keyword's onset
+MAX_RESCALES = 4  # re-timings of a piece whose samples on the shared grid pass a limit
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """When each phase happens, in trajectory time [s].
+
+    Attributes:
+        sync_points: BML sync point name -> time [s].
+        stroke: ``(start, end)`` of the stroke [s].
+        speech: the speech timing, or None.
+        speech_start: when the utterance starts [s] (None without speech).
+        budget: the longest the stroke may take [s], or None.
+        phases: durations of ``preparation``, ``stroke``, ``retraction`` [s].
+
+    """
+
+    sync_points: dict[str, float]
+    stroke: tuple[float, float]
+    speech: Speech | None = None
+    speech_start: float | None = None
+    budget: float | None = None
+    phases: dict[str, float] = field(default_factory=dict)
+
+    def words(self) -> list[dict[str, float | str]]:
+        """The words with their times in trajectory time."""
+        if self.speech is None or self.speech_start is None:
+            return []
+        o = self.speech_start
+        return [{"word": w.text, "start": w.start + o, "end": w.end + o} for w in self.speech.words]
+
+
+class _Piecewise:
+    """Consecutive timed paths as one continuous trajectory (``traj(t, order)``)."""
+
+    def __init__(self, pieces: list[TimedPath], offsets: np.ndarray) -> None:
+        self.pieces, self.offsets = pieces, offsets
+
+    def __call__(self, t: np.ndarray, order: int = 0) -> np.ndarray:
+        t = np.atleast_1d(np.asarray(t, float))
+        which = np.clip(np.searchsorted(self.offsets, t, side="right") - 1, 0, len(self.pieces) - 1)
+        out = np.empty((len(t), self.pieces[0].positions.shape[1]))
+        for i, piece in enumerate(self.pieces):
+            mask = which == i
+            if mask.any():
+                out[mask] = piece.evaluate(t[mask] - self.offsets[i], order)
+        return out
+
+
+def with_phases(
+    knots: np.ndarray,
+    first: int,
+    last: int,
+    velocity_limits: np.ndarray,
+    acceleration_limits: np.ndarray,
+    duration: float | None,
+    rate: float,
+    interpolation: str = "cubic",
+) -> tuple[TimedPath, tuple[float, float]]:
+    """Preparation, stroke, retraction through ``knots``, sampled on one uniform grid.
+
+    Each phase is retimed on its own, from rest to rest: the hands stop at the stroke's
+    start ("ready") and end ("relax").
+
+    Args:
+        knots: (K, nv) every knot: the preparation's (from the rest posture), the
+            stroke's from ``first`` to ``last``, the retraction's (to rest) [rad].
+        first: index of the stroke's first knot.
+        last: index of the stroke's last knot.
+        velocity_limits: (nv,) [rad/s].
+        acceleration_limits: (nv,) [rad/s^2].
+        duration: the stroke's duration [s], or None (time-optimal).
+        rate: output rate [Hz].
+        interpolation: the stroke's interpolation (``cubic`` or ``pchip``).
+
+    Returns:
+        The trajectory (``knot_times`` of every knot; ``minimal_duration``,
+        ``requested_duration`` and ``duration_feasible`` of the stroke) and the stroke's
+        ``(start, end)`` [s].
+
+    """
+    X = np.asarray(knots, float)
+    v, a = np.asarray(velocity_limits, float), np.asarray(acceleration_limits, float)
+    paths = [X[: first + 1], X[first : last + 1], X[last:]]
+    scale = np.ones(3)
+    for _ in range(MAX_RESCALES):
+        pieces = [
+            retime(
+                q,
+                v * scale[i],
+                a * scale[i] ** 2,
+                duration=duration if i == 1 else None,
+                rate=rate,
+                interpolation=interpolation if i == 1 else "cubic",
+            )
+            for i, q in enumerate(paths)
+        ]
+        offsets = np.cumsum([0.0, pieces[0].duration, pieces[1].duration])
+        total = float(offsets[-1] + pieces[2].duration)
+        traj = _Piecewise(pieces, offsets)
+        times = _sample_times(total, rate)
+        vel, acc = traj(times, 1), traj(times, 2)
+        # the shared grid samples each piece at other times than its own (dense-checked) one
+        which = np.clip(np.searchsorted(offsets, times, side="right") - 1, 0, 2)
+        ratio = np.maximum(np.abs(vel) / v, np.sqrt(np.abs(acc) / a)).max(axis=1)
+        worst = np.array([ratio[which == i].max(initial=0.0) for i in range(3)])
+        if np.all(worst <= 1.0 + 1e-9):
+            break
+        scale = np.where(worst > 1.0 + 1e-9, scale / (worst * (1.0 + 1e-6)), scale)
+    stroke = pieces[1]
+    out = TimedPath(
+        times=_frozen(times),
+        positions=_frozen(traj(times, 0)),
+        velocities=_frozen(vel),
+        accelerations=_frozen(acc),
+        knot_times=_frozen(
+            np.concatenate(
+                [
+                    pieces[0].knot_times,
+                    stroke.knot_times[1:] + offsets[1],
+                    pieces[2].knot_times[1:] + offsets[2],
+                ]
+            )
+        ),
+        duration=total,
+        minimal_duration=stroke.minimal_duration,
+        requested_duration=stroke.requested_duration,
+        duration_feasible=stroke.duration_feasible,
+        limit_scale=max(p.limit_scale for p in pieces) * float(scale.min()),
+        trajectory=traj,
+    )
+    return out, (float(offsets[1]), float(offsets[2]))
+
+
+def schedule(
+    timed: TimedPath,
+    stroke: tuple[float, float],
+    target_times: np.ndarray,
+    speech: Speech | None,
+    budget: float | None,
+) -> Schedule:
+    """The sync points of a timed gesture, and when the utterance starts.
+
+    Args:
+        timed: the whole trajectory.
+        stroke: ``(start, end)`` of the stroke [s].
+        target_times: (M,) when each goal tuple is reached [s].
+        speech: the speech timing, or None.
+        budget: the stroke budget [s] given in the spec, or None (with speech: from the
+            keyword's onset to the end of the utterance).
+
+    """
+    t = np.sort(np.asarray(target_times, float))
+    sync = {
+        "start": 0.0,
+        "ready": stroke[0],
+        "stroke_start": stroke[0],
+        "stroke": float(t[len(t) // 2]) if len(t) else stroke[0],
+        "stroke_end": stroke[1],
+        "relax": stroke[1],
+        "end": float(timed.duration),
+    }
+    speech_start = None
+    if speech is not None:
+        speech_start = stroke[0] - speech.onset
+        if budget is None:
+            budget = speech.end - speech.onset
+    phases = {
+        "preparation": stroke[0],
+        "stroke": stroke[1] - stroke[0],
+        "retraction": float(timed.duration) - stroke[1],
+    }
+    return Schedule(sync, stroke, speech, speech_start, budget, phases)
