@@ -54,6 +54,7 @@ __all__ = [
     "resolve_robot",
     "sample_object",
     "solve",
+    "speech_of",
 ]
 
 

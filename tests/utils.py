@@ -53,6 +53,7 @@ def check_spec(path: Path):
     from optgesture.spec import load_spec
 
     loaded = load_spec(path)
+    pipeline.speech_of(loaded)
     robot = pipeline.resolve_robot(loaded)
     obj = pipeline.place_object(loaded, robot)
     samples = pipeline.sample_object(loaded, obj, robot)
@@ -323,6 +324,25 @@ BAD_INPUTS: tuple[BadInput, ...] = (
         SPHERE + "legibility: {weight: 1.5}\n",
         "legibility.weight",
         ("1.5",),
+    ),
+    BadInput(
+        "keyword_not_spoken",
+        SPHERE + "timing: {utterance: 'This is a ball.', keyword: cube}\n",
+        "timing.keyword",
+        ("cube", "this, is, a, ball"),
+    ),
+    BadInput(
+        "word_timings_out_of_order",
+        SPHERE + "timing:\n  keyword: ball\n  words:\n"
+        "    - {word: a, start: 0.5, end: 0.7}\n    - {word: ball, start: 0.6, end: 0.9}\n",
+        "timing.words[1].start",
+        ("out of order",),
+    ),
+    BadInput(
+        "stroke_budget_zero",
+        SPHERE + "timing: {stroke_budget: 0}\n",
+        "timing.stroke_budget",
+        ("greater than 0",),
     ),
 )
 

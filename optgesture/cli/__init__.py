@@ -166,6 +166,7 @@ def validate(
     _setup_logging(verbose)
     try:
         loaded = load_spec(spec)
+        pipeline.speech_of(loaded)
         robot = pipeline.resolve_robot(loaded)
         obj = pipeline.place_object(loaded, robot)
         samples = pipeline.sample_object(loaded, obj, robot)

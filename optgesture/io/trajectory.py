@@ -14,7 +14,12 @@ Format ``optgesture.trajectory`` version 1, one JSON object:
 - ``spec``: the spec as resolved (every default filled in)
 - ``solver``: status, iterations, objective, knots, warm_start
 - ``timing``: duration, minimal_duration, requested_duration, duration_feasible, limit_scale,
-  rate
+  rate, and with phases: ``phases`` (preparation, stroke, retraction durations [s]), ``stroke``
+  (start, end [s]), ``sync_points`` (BML 1.0 name -> time [s]), ``stroke_budget`` [s] or
+  null, and with speech ``speech`` (``start``: when the utterance starts in trajectory time
+  [s], ``keyword``, ``keyword_index``, ``estimated``, ``words``: word, start, end [s] in
+  trajectory time);
+- ``audience``: combine, viewers (position [m], weight), view_direction
 - ``verification``: ``passed``, ``checks`` (name, passed, value, limit, detail), ``targets``
   (per goal errors), ``metrics``
 - ``run``: figures that vary from run to run (wall-clock times); everything else is
@@ -131,7 +136,9 @@ def to_dict(result: Result) -> dict[str, Any]:
             "duration_feasible": tm.duration_feasible,
             "limit_scale": tm.limit_scale,
             "rate": result.loaded.spec.timing.rate,
+            **_schedule(result),
         },
+        "audience": _audience(result),
         "verification": {
             "passed": result.report.passed,
             "checks": [asdict(c) for c in result.report.checks],
@@ -141,6 +148,40 @@ def to_dict(result: Result) -> dict[str, Any]:
         "run": {k: st[k] for k in run_keys if k in st},
     }
     return _clean(doc)
+
+
+def _schedule(result: Result) -> dict[str, Any]:
+    """Phases, sync points and speech of the timing block (empty without a schedule)."""
+    plan = getattr(result, "schedule", None)
+    if plan is None:
+        return {}
+    out: dict[str, Any] = {
+        "phases": dict(plan.phases),
+        "stroke": list(plan.stroke),
+        "sync_points": dict(plan.sync_points),
+        "stroke_budget": plan.budget,
+    }
+    if plan.speech is not None:
+        out["speech"] = {
+            "start": plan.speech_start,
+            "keyword": plan.speech.words[plan.speech.keyword].text,
+            "keyword_index": plan.speech.keyword,
+            "estimated": plan.speech.estimated,
+            "words": plan.words(),
+        }
+    return out
+
+
+def _audience(result: Result) -> dict[str, Any]:
+    """The viewers (eye positions in the base frame [m], weights) and how they combine."""
+    aud = getattr(result, "audience", None)
+    if aud is None:
+        return {}
+    return {
+        "combine": aud.combine,
+        "viewers": [{"position": v.eye, "weight": v.weight} for v in aud.viewers],
+        "view_direction": aud.direction,
+    }
 
 
 def write_trajectory(result: Result, path: str | Path) -> Path:
