@@ -9,10 +9,12 @@ from __future__ import annotations
 
 import dataclasses
 import logging
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from optgesture.goals import GoalSet
 from optgesture.legibility.cost import ImageTerm, image_term
@@ -28,6 +30,7 @@ from optgesture.prepare import (
     effector_sides,
     make_goals,
     mirror_plane,
+    orient_object,
     place_object,
     resolve_robot,
     sample_object,
@@ -118,9 +121,20 @@ def solve(spec: LoadedSpec | str | Path) -> Result:
     robot = resolve_robot(loaded)
     obj = place_object(loaded, robot)
     audience = audience_of(loaded, robot, obj)
-    if s.sampling.view_direction is None:  # resolved: the output's spec names the direction
+    obj, view = orient_object(loaded, obj, audience)
+    update = {}  # resolved: the output's spec names the direction and the rotation
+    if s.sampling.view_direction is None:
         sampling = s.sampling.model_copy(update={"view_direction": tuple(audience.direction)})
-        s = s.model_copy(update={"sampling": sampling})
+        update["sampling"] = sampling
+    if s.object.rotation_deg is None:
+        R = obj.T_base_object[:3, :3]
+        with warnings.catch_warnings():  # gimbal lock: any one of the equivalent triples
+            warnings.simplefilter("ignore", UserWarning)
+            euler = Rotation.from_matrix(R).as_euler("xyz", degrees=True)
+        euler = tuple(float(x) for x in euler)
+        update["object"] = s.object.model_copy(update={"rotation_deg": euler})
+    if update:
+        s = s.model_copy(update=update)
         loaded = dataclasses.replace(loaded, spec=s)
     samples = sample_object(loaded, obj, robot)
     goals = make_goals(loaded, robot, obj, samples)  # also checks the knots against the tuples
@@ -146,6 +160,10 @@ def solve(spec: LoadedSpec | str | Path) -> Result:
     plan = schedule(timed, _stroke(timed, path), target_times, speech, s.timing.stroke_budget)
     metrics = dict(report.metrics)
     metrics.update({f"{k}_s": v for k, v in plan.phases.items()})
+    if view is not None:
+        metrics.update(
+            viewpoint_score=view.score, viewpoint_area=view.area, viewpoint_distinct=view.distinct
+        )
     checks = list(report.checks) + _timing_checks(loaded, plan, target_times, timed)
     if s.verify.collisions != "off":
         check, found = verify_collisions(

@@ -7,6 +7,7 @@ validate`` can run all of them without solving.
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,6 +26,7 @@ from optgesture.errors import (
 from optgesture.goals import GoalSet, build_goalset
 from optgesture.goals.goalset import GoalError
 from optgesture.legibility.viewers import FRONT, Audience, make_audience
+from optgesture.legibility.viewpoint import View, best_view
 from optgesture.legibility.visibility import inside_robot
 from optgesture.robot.model import Robot, load_robot
 from optgesture.robot.reach import unreachable
@@ -96,7 +98,9 @@ def place_object(loaded: LoadedSpec, robot: Robot) -> PlacedObject:
     except MeshError as exc:
         raise SpecError(src, key, str(exc)) from None
     T = np.eye(4)
-    T[:3, :3] = Rotation.from_euler("xyz", o.rotation_deg, degrees=True).as_matrix()
+    T[:3, :3] = Rotation.from_euler(
+        "xyz", o.rotation_deg or (0.0, 0.0, 0.0), degrees=True
+    ).as_matrix()
     T[:3, 3] = o.centre if o.centre is not None else robot.config.gesture_space.centre
     return PlacedObject(source, mesh, float(size), T, T_obj_file)
 
@@ -124,6 +128,19 @@ def mirror_plane(robot: Robot, obj: PlacedObject) -> tuple[np.ndarray, np.ndarra
 def speech_of(loaded: LoadedSpec) -> Speech | None:
     """The spec's speech timing (None without a keyword); errors name ``timing.*`` keys."""
     return speech_from_spec(loaded.spec.timing, loaded.source)
+
+
+def orient_object(
+    loaded: LoadedSpec, obj: PlacedObject, audience: Audience
+) -> tuple[PlacedObject, View | None]:
+    """Turn the object's most identifiable view to the audience, unless the spec fixes it."""
+    s = loaded.spec
+    if s.object.rotation_deg is not None or s.legibility.viewpoint != "auto":
+        return obj, None
+    view = best_view(obj.mesh, audience.direction, exclude=s.object.primitive)
+    T = obj.T_base_object.copy()
+    T[:3, :3] = view.rotation @ T[:3, :3]
+    return dataclasses.replace(obj, T_base_object=T), view
 
 
 def audience_of(loaded: LoadedSpec, robot: Robot, obj: PlacedObject) -> Audience:

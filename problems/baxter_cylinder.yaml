@@ -5,6 +5,7 @@ object:
   primitive: cylinder
   params: {height: 1.2}       # height / diameter
   size: 0.36                  # [m] the largest extent (height)
+  rotation_deg: [0, 0, 0]     # [deg] as designed (no viewpoint search)
   centre: [0.85, 0.0, 0.30]   # [m]
 sampling:
   mode: surface

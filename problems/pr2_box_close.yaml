@@ -7,6 +7,7 @@ robot: pr2
 object:
   primitive: box
   size: 0.30                 # [m] edge
+  rotation_deg: [0, 0, 0]     # [deg] as designed (no viewpoint search)
   centre: [0.35, 0.0, 0.55]  # [m]
 sampling:
   mode: surface

@@ -6,6 +6,7 @@ object:
   primitive: box
   params: {x: 0.4, y: 1.0, z: 0.667}   # extents as ratios of the largest one
   size: 0.36                           # [m] the largest extent (width)
+  rotation_deg: [0, 0, 0]     # [deg] as designed (no viewpoint search)
   centre: [0.62, 0.0, 0.85]            # [m]
 sampling:
   mode: outline

@@ -59,7 +59,7 @@ def test_defaults_fill_in():
     assert spec.object == ObjectSpec(primitive="sphere")
     assert spec.object.mesh is None and spec.object.params == {}
     assert spec.object.size is None and spec.object.centre is None
-    assert spec.object.rotation_deg == (0.0, 0.0, 0.0)
+    assert spec.object.rotation_deg is None  # the viewpoint search turns it
     s = spec.sampling
     assert (s.mode, s.n, s.seed, s.view_direction) == ("surface", 32, 0, None)  # audience's
     g = spec.goals

@@ -294,7 +294,8 @@ BAD_INPUTS: tuple[BadInput, ...] = (
     ),
     BadInput(
         "flat_mesh_edge_on",
-        "object: {mesh: flat.obj}\nsampling: {mode: outline, n: 8, view_direction: [1, 0, 0]}\n",
+        "object: {mesh: flat.obj, rotation_deg: [0, 0, 0]}\n"
+        "sampling: {mode: outline, n: 8, view_direction: [1, 0, 0]}\n",
         "sampling.view_direction",
         ("degenerate silhouette",),
         files=(("flat.obj", FLAT_SQUARE_OBJ),),

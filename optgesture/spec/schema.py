@@ -48,7 +48,9 @@ class ObjectSpec(_Strict):
         params: primitive parameters (shape ratios, see ``optgesture.shapes.primitives``).
         size: largest extent of the traced object [m]; default: the robot's gesture space.
         centre: object centre in the robot's base frame [m]; default: the gesture space.
-        rotation_deg: roll, pitch, yaw of the object [deg], applied about its centre.
+        rotation_deg: roll, pitch, yaw of the object [deg], applied about its centre;
+            default: turned so that its most identifiable view faces the audience
+            (``legibility.viewpoint: auto``), else unrotated.
 
     """
 
@@ -57,7 +59,7 @@ class ObjectSpec(_Strict):
     params: dict[str, Float] = {}
     size: Positive | None = None
     centre: Vec3 | None = None
-    rotation_deg: Vec3 = (0.0, 0.0, 0.0)
+    rotation_deg: Vec3 | None = None
 
     @model_validator(mode="after")
     def _one_source(self) -> ObjectSpec:
@@ -322,11 +324,15 @@ class LegibilitySpec(_Strict):
         chord_weight: weight of the hands' positions half-way between knots against the
             chord between the neighbouring targets, across the lines of sight [1/m^2]: the
             stroke between two targets reads as the shape's edge.
+        viewpoint: ``auto``: without ``object.rotation_deg``, search the rotation whose view
+            is most identifiable for the audience (:mod:`optgesture.legibility.viewpoint`);
+            ``fixed``: unrotated.
 
     """
 
     weight: Annotated[float, Field(ge=0, le=1), _NO_BOOL] = 0.0
     chord_weight: NonNegative = 0.0
+    viewpoint: Literal["auto", "fixed"] = "auto"
 
 
 class GestureSpec(_Strict):
