@@ -33,6 +33,7 @@ PROBLEMS = ["pr2_ball", "pr2_box_outline", "pr2_small_ball", "pr2_torus", "pr2_b
 def solve(name: str, avoid: bool, planner: str = "joint"):
     data = yaml.safe_load((ROOT / "problems" / f"{name}.yaml").read_text())
     data.setdefault("optimization", {}).update(avoid_collisions=avoid, planner=planner)
+    data["degradation"] = {"enabled": False}  # the planners as they are
     return optgesture.solve(spec_from_dict(data, source=f"{name}.yaml", base_dir=ROOT))
 
 

@@ -7,15 +7,14 @@ spec's content are re-raised as :class:`SpecError` naming the file and the YAML 
 
 from __future__ import annotations
 
-import dataclasses
 import logging
-import warnings
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from scipy.spatial.transform import Rotation
 
+from optgesture.degrade import classify, next_step
+from optgesture.errors import SolveError, UnreachableTargetsError
 from optgesture.goals import GoalSet
 from optgesture.legibility.cost import ImageTerm, image_term
 from optgesture.legibility.fidelity import shape_points
@@ -33,16 +32,17 @@ from optgesture.prepare import (
     orient_object,
     place_object,
     resolve_robot,
+    resolve_view,
     sample_object,
     speech_of,
 )
-from optgesture.report import Check
 from optgesture.robot.model import Robot
 from optgesture.shapes import Samples
 from optgesture.spec import LoadedSpec, load_spec
 from optgesture.spec.schema import OptimizationSpec
 from optgesture.timing import TimedPath, retime
-from optgesture.timing.phases import SYNC_TOLERANCE, Schedule, schedule, with_phases
+from optgesture.timing.checks import stroke_interval, timing_checks
+from optgesture.timing.phases import Schedule, schedule, with_phases
 from optgesture.verify import Report, verify, verify_collisions
 
 log = logging.getLogger(__name__)
@@ -76,6 +76,8 @@ class Result:
         report: the verification report.
         audience: the viewers.
         schedule: the phases and sync points (times in the trajectory).
+        degradation: the degradation steps taken, in order (``optgesture.degrade``): step,
+            failure, why, key, from, to. ``loaded`` is the spec as finally solved.
 
     """
 
@@ -89,6 +91,7 @@ class Result:
     report: Report
     audience: Audience | None = None
     schedule: Schedule | None = None
+    degradation: list[dict] = field(default_factory=list)
 
     @property
     def verified(self) -> bool:
@@ -110,32 +113,62 @@ def solve(spec: LoadedSpec | str | Path) -> Result:
     Returns:
         The result; check ``result.verified`` before using the trajectory.
 
+    When the shape cannot be traced (out of reach, over the stroke budget, past the limits),
+    the spec's ``degradation`` policy traces less of it and tries again
+    (:mod:`optgesture.degrade`); ``result.degradation`` lists the steps and why.
+
     Raises:
-        SpecError: the spec is invalid (file and key named).
-        SolveError: the optimization did not converge.
+        SpecError: the spec is invalid (file and key named), or its targets are out of reach
+            even after degrading.
+        SolveError: the optimization did not converge, even after degrading.
 
     """
     loaded = spec if isinstance(spec, LoadedSpec) else load_spec(spec)
+    original, steps = loaded, []
+    while True:
+        try:
+            result = _solve_once(loaded)
+        except (UnreachableTargetsError, SolveError) as exc:
+            kind = "workspace" if isinstance(exc, UnreachableTargetsError) else "limits"
+            step = _degrade(loaded, original, kind, str(exc))
+            if step is None:
+                raise
+        else:
+            failed = [c.name for c in result.report.failures]
+            if result.verified or "keyword_sync" in failed:
+                break
+            step = _degrade(loaded, original, classify(failed), result.report.summary())
+            if step is None:
+                break
+        loaded = step[0]
+        steps.append(step[1])
+    result.degradation.extend(steps)
+    return result
+
+
+def _degrade(loaded: LoadedSpec, original: LoadedSpec, kind: str, why: str):
+    """The next degradation step (:func:`optgesture.degrade.next_step`), or None."""
+    robot = resolve_robot(loaded)
+    return next_step(
+        loaded,
+        original,
+        kind,
+        why.splitlines()[0],
+        robot.n_effectors,
+        robot.config.gesture_space.size,
+    )
+
+
+def _solve_once(loaded: LoadedSpec) -> Result:
+    """One solve of one spec: every stage, verification included (no degradation)."""
     s = loaded.spec
     speech = speech_of(loaded)
     robot = resolve_robot(loaded)
     obj = place_object(loaded, robot)
     audience = audience_of(loaded, robot, obj)
     obj, view = orient_object(loaded, obj, audience)
-    update = {}  # resolved: the output's spec names the direction and the rotation
-    if s.sampling.view_direction is None:
-        sampling = s.sampling.model_copy(update={"view_direction": tuple(audience.direction)})
-        update["sampling"] = sampling
-    if s.object.rotation_deg is None:
-        R = obj.T_base_object[:3, :3]
-        with warnings.catch_warnings():  # gimbal lock: any one of the equivalent triples
-            warnings.simplefilter("ignore", UserWarning)
-            euler = Rotation.from_matrix(R).as_euler("xyz", degrees=True)
-        euler = tuple(float(x) for x in euler)
-        update["object"] = s.object.model_copy(update={"rotation_deg": euler})
-    if update:
-        s = s.model_copy(update=update)
-        loaded = dataclasses.replace(loaded, spec=s)
+    loaded = resolve_view(loaded, obj, audience)  # the output names what was chosen
+    s = loaded.spec
     samples = sample_object(loaded, obj, robot)
     goals = make_goals(loaded, robot, obj, samples)  # also checks the knots against the tuples
     K = s.optimization.knots or goals.n_tuples  # the stroke's
@@ -157,14 +190,20 @@ def solve(spec: LoadedSpec | str | Path) -> Result:
         )
     path, timed, report = _solve_with_retries(loaded, robot, goals, step, image)
     target_times = timed.knot_times[path.knot_of_tuple]
-    plan = schedule(timed, _stroke(timed, path), target_times, speech, s.timing.stroke_budget)
+    plan = schedule(
+        timed,
+        stroke_interval(timed, path.knot_of_tuple),
+        target_times,
+        speech,
+        s.timing.stroke_budget,
+    )
     metrics = dict(report.metrics)
     metrics.update({f"{k}_s": v for k, v in plan.phases.items()})
     if view is not None:
         metrics.update(
             viewpoint_score=view.score, viewpoint_area=view.area, viewpoint_distinct=view.distinct
         )
-    checks = list(report.checks) + _timing_checks(loaded, plan, target_times, timed)
+    checks = list(report.checks) + timing_checks(s.timing, plan, target_times, timed)
     if s.verify.collisions != "off":
         check, found = verify_collisions(
             robot, timed.times, timed.positions, s.verify.collisions, s.verify.collision_rate
@@ -178,61 +217,6 @@ def solve(spec: LoadedSpec | str | Path) -> Result:
     report = Report(tuple(checks), report.targets, metrics)
     log.info("%s: %s", loaded.name, report.summary())
     return Result(loaded, robot, obj, samples, goals, path, timed, report, audience, plan)
-
-
-def _stroke(timed: TimedPath, path: JointPath) -> tuple[float, float]:
-    """The stroke's start and end: its first and last tuples' times [s]."""
-    kt = path.knot_of_tuple
-    return float(timed.knot_times[kt[0]]), float(timed.knot_times[kt[-1]])
-
-
-def _timing_checks(
-    loaded: LoadedSpec, plan: Schedule, target_times: np.ndarray, timed: TimedPath
-) -> list[Check]:
-    """The stroke's duration (as requested, within its budget) and the keyword sync."""
-    s = loaded.spec.timing
-    out = []
-    length = plan.stroke[1] - plan.stroke[0]
-    if s.phases and s.duration is not None:
-        out.append(
-            Check(
-                "stroke_duration",
-                abs(length - s.duration) <= 1e-6,
-                length,
-                s.duration,
-                f"stroke {length:.3f} s (requested {s.duration:.3f} s; shortest feasible "
-                f"{timed.minimal_duration:.3f} s)",
-            )
-        )
-    if plan.budget is not None:
-        fits = length <= plan.budget + 1e-6
-        verb = "within" if fits else "exceeds"
-        out.append(
-            Check(
-                "stroke_budget",
-                fits,
-                length,
-                plan.budget,
-                f"stroke {length:.3f} s {verb} its budget of {plan.budget:.3f} s",
-            )
-        )
-    if plan.speech is not None and plan.speech_start is not None:
-        onset = plan.speech_start + plan.speech.onset
-        first = float(np.min(target_times))
-        gap = abs(first - onset)
-        word = plan.speech.words[plan.speech.keyword].text
-        out.append(
-            Check(
-                "keyword_sync",
-                gap <= SYNC_TOLERANCE,
-                gap,
-                SYNC_TOLERANCE,
-                f"first target at {first:.3f} s, '{word}' starts at {onset:.3f} s "
-                f"({1e3 * gap:.1f} ms apart; tolerance {1e3 * SYNC_TOLERANCE:.0f} ms); the "
-                f"utterance starts at {plan.speech_start:+.3f} s",
-            )
-        )
-    return out
 
 
 MAX_ATTEMPTS = 3

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import logging
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -85,6 +86,11 @@ def place_object(loaded: LoadedSpec, robot: Robot) -> PlacedObject:
             path = Path(o.mesh).expanduser()  # type: ignore[arg-type]
             path = path if path.is_absolute() else loaded.base_dir / path
             raw, source = load_mesh(path), str(path)
+        if o.simplify == "hull":
+            raw = raw.convex_hull
+        elif o.simplify == "box":
+            box = trimesh.creation.box(extents=raw.extents)
+            raw = box.apply_translation(raw.bounds.mean(axis=0))
         size = o.size or robot.config.gesture_space.size
         key = "object.size"
         mesh, T_obj_file = normalize(raw, size)
@@ -141,6 +147,24 @@ def orient_object(
     T = obj.T_base_object.copy()
     T[:3, :3] = view.rotation @ T[:3, :3]
     return dataclasses.replace(obj, T_base_object=T), view
+
+
+def resolve_view(loaded: LoadedSpec, obj: PlacedObject, audience: Audience) -> LoadedSpec:
+    """The spec with the chosen view direction and object rotation filled in."""
+    s = loaded.spec
+    update: dict = {}
+    if s.sampling.view_direction is None:
+        direction = tuple(float(x) for x in audience.direction)
+        update["sampling"] = s.sampling.model_copy(update={"view_direction": direction})
+    if s.object.rotation_deg is None:
+        with warnings.catch_warnings():  # gimbal lock: any one of the equivalent triples
+            warnings.simplefilter("ignore", UserWarning)
+            euler = Rotation.from_matrix(obj.T_base_object[:3, :3]).as_euler("xyz", degrees=True)
+        rotation = tuple(float(x) for x in euler)
+        update["object"] = s.object.model_copy(update={"rotation_deg": rotation})
+    if not update:
+        return loaded
+    return dataclasses.replace(loaded, spec=s.model_copy(update=update))
 
 
 def audience_of(loaded: LoadedSpec, robot: Robot, obj: PlacedObject) -> Audience:

@@ -73,6 +73,7 @@ CROSSING = [
 def _solve(name: str, avoid: bool):
     data = yaml.safe_load((PROBLEMS / f"{name}.yaml").read_text())
     data.setdefault("optimization", {})["avoid_collisions"] = avoid
+    data["degradation"] = {"enabled": False}  # the collision handling itself is under test
     return optgesture.solve(spec_from_dict(data, source=f"{name}.yaml"))
 
 

@@ -44,9 +44,10 @@ UTTERANCE = (
 )
 
 
-def _solve(timing: dict):
+def _solve(timing: dict, degrade: bool = True):
     data = yaml.safe_load((PROBLEMS / "pr2_ball.yaml").read_text())
     data["timing"] = timing
+    data["degradation"] = {"enabled": degrade}
     return optgesture.solve(spec_from_dict(data, source="pr2_ball.yaml", base_dir=PROBLEMS))
 
 
@@ -82,7 +83,7 @@ def test_stroke_starts_on_the_keyword(spoken, tmp_path: Path):
 
 
 def test_stroke_over_budget_is_not_a_success():
-    short = _solve({"utterance": "This is a ball.", "keyword": "ball"})
+    short = _solve({"utterance": "This is a ball.", "keyword": "ball"}, degrade=False)
     assert not short.verified
     assert [c.name for c in short.report.failures] == ["stroke_budget"]
     assert "exceeds its budget" in next(c.detail for c in short.report.failures)

@@ -15,6 +15,7 @@ from .utils import PROBLEMS
 def solve(name: str, planner: str):
     data = yaml.safe_load((PROBLEMS / f"{name}.yaml").read_text())
     data.setdefault("optimization", {})["planner"] = planner
+    data["degradation"] = {"enabled": False}  # the planner itself is under test
     return optgesture.solve(spec_from_dict(data, source=f"{name}.yaml"))
 
 

@@ -20,6 +20,8 @@ Format ``optgesture.trajectory`` version 1, one JSON object:
   [s], ``keyword``, ``keyword_index``, ``estimated``, ``words``: word, start, end [s] in
   trajectory time);
 - ``audience``: combine, viewers (position [m], weight), view_direction
+- ``degradation``: the steps taken when the shape could not be traced as given (step,
+  failure, why, key, from, to); ``spec`` is then the degraded spec
 - ``verification``: ``passed``, ``checks`` (name, passed, value, limit, detail), ``targets``
   (per goal errors), ``metrics``
 - ``run``: figures that vary from run to run (wall-clock times); everything else is
@@ -139,6 +141,7 @@ def to_dict(result: Result) -> dict[str, Any]:
             **_schedule(result),
         },
         "audience": _audience(result),
+        "degradation": list(getattr(result, "degradation", [])),
         "verification": {
             "passed": result.report.passed,
             "checks": [asdict(c) for c in result.report.checks],

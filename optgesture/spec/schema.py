@@ -48,6 +48,8 @@ class ObjectSpec(_Strict):
         params: primitive parameters (shape ratios, see ``optgesture.shapes.primitives``).
         size: largest extent of the traced object [m]; default: the robot's gesture space.
         centre: object centre in the robot's base frame [m]; default: the gesture space.
+        simplify: trace a simpler shape: ``hull`` (the mesh's convex hull) or ``box`` (its
+            bounding box); what ``degradation`` uses when the shape cannot be traced.
         rotation_deg: roll, pitch, yaw of the object [deg], applied about its centre;
             default: turned so that its most identifiable view faces the audience
             (``legibility.viewpoint: auto``), else unrotated.
@@ -60,6 +62,7 @@ class ObjectSpec(_Strict):
     size: Positive | None = None
     centre: Vec3 | None = None
     rotation_deg: Vec3 | None = None
+    simplify: Literal["none", "hull", "box"] = "none"
 
     @model_validator(mode="after")
     def _one_source(self) -> ObjectSpec:
@@ -335,6 +338,29 @@ class LegibilitySpec(_Strict):
     viewpoint: Literal["auto", "fixed"] = "auto"
 
 
+class DegradationSpec(_Strict):
+    """What to give up when the shape cannot be traced (``optgesture.degrade``).
+
+    Attributes:
+        enabled: degrade instead of failing.
+        steps: the order of the steps: ``fewer_points`` (halve ``sampling.n``),
+            ``simplify`` (a mesh: its convex hull, then its bounding box), ``smaller``
+            (``object.size`` x 0.8). Out of reach, only ``smaller`` helps.
+        min_points: ``fewer_points`` stops here.
+        min_scale: ``smaller`` stops at this fraction of the original size.
+
+    """
+
+    enabled: bool = True
+    steps: list[Literal["fewer_points", "simplify", "smaller"]] = [
+        "fewer_points",
+        "simplify",
+        "smaller",
+    ]
+    min_points: Annotated[int, Field(ge=1), _NO_BOOL] = 8
+    min_scale: Annotated[float, Field(gt=0, le=1), _NO_BOOL] = 0.5
+
+
 class GestureSpec(_Strict):
     """A gesture problem: a robot traces an object.
 
@@ -349,6 +375,7 @@ class GestureSpec(_Strict):
         verify: verification thresholds.
         audience: the viewers.
         legibility: legibility cost settings.
+        degradation: what to give up when the shape cannot be traced.
 
     """
 
@@ -362,3 +389,4 @@ class GestureSpec(_Strict):
     verify: VerifySpec = VerifySpec()
     audience: AudienceSpec = AudienceSpec()
     legibility: LegibilitySpec = LegibilitySpec()
+    degradation: DegradationSpec = DegradationSpec()

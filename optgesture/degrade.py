@@ -1,0 +1,106 @@
+"""Graceful degradation: when a shape cannot be traced, trace less of it, by a fixed policy.
+
+A failure is classed by what stopped it:
+
+- ``workspace``: goals out of the arms' reach (:class:`UnreachableTargetsError`);
+- ``budget``: the stroke takes longer than its budget (the ``stroke_budget`` check);
+- ``limits``: anything else the verification or the solver refused (joint limits, tracking,
+  hand separation, collisions, a requested duration).
+
+The next step is the first of ``degradation.steps`` that still applies: ``fewer_points``
+halves ``sampling.n`` (a multiple of the hands, not below ``min_points``); ``simplify`` turns a
+mesh into its convex hull and then its bounding box (primitives are simple already);
+``smaller`` scales ``object.size`` by :data:`SHRINK` (not below ``min_scale`` of the original).
+Out of reach, only ``smaller`` helps. Joints are never clipped: each step is a new problem,
+solved and verified in full. Every step taken is recorded with its reason.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import logging
+from typing import Any
+
+from optgesture.spec import LoadedSpec
+
+log = logging.getLogger(__name__)
+
+SHRINK = 0.8
+SIMPLER = {"none": "hull", "hull": "box"}
+
+
+def next_step(
+    loaded: LoadedSpec,
+    original: LoadedSpec,
+    kind: str,
+    why: str,
+    n_effectors: int,
+    gesture_size: float,
+) -> tuple[LoadedSpec, dict[str, Any]] | None:
+    """The spec after the next degradation step, and its record; None when none is left.
+
+    Args:
+        loaded: the spec that failed.
+        original: the spec as given (for ``min_scale``).
+        kind: ``workspace``, ``budget`` or ``limits``.
+        why: the failure, for the record.
+        n_effectors: hands (``sampling.n`` stays a multiple).
+        gesture_size: the robot's default object size [m] (when ``object.size`` is unset).
+
+    """
+    s = loaded.spec
+    d = s.degradation
+    if not d.enabled:
+        return None
+    steps = ["smaller"] if kind == "workspace" else list(d.steps)
+    for step in steps:
+        if step == "fewer_points":
+            n = s.sampling.n
+            half = max(d.min_points, (n // 2) // n_effectors * n_effectors)
+            if half < n and half >= n_effectors:
+                new = s.model_copy(update={"sampling": s.sampling.model_copy(update={"n": half})})
+                return _record(loaded, new, step, kind, why, "sampling.n", n, half)
+        elif step == "simplify" and s.object.mesh is not None and s.object.simplify in SIMPLER:
+            old = s.object.simplify
+            simpler = SIMPLER[old]
+            obj = s.object.model_copy(update={"simplify": simpler})
+            return _record(
+                loaded,
+                s.model_copy(update={"object": obj}),
+                step,
+                kind,
+                why,
+                "object.simplify",
+                old,
+                simpler,
+            )
+        elif step == "smaller":
+            size = s.object.size or gesture_size
+            first = original.spec.object.size or gesture_size
+            smaller = size * SHRINK
+            if smaller >= d.min_scale * first - 1e-12:
+                obj = s.object.model_copy(update={"size": smaller})
+                return _record(
+                    loaded,
+                    s.model_copy(update={"object": obj}),
+                    step,
+                    kind,
+                    why,
+                    "object.size",
+                    size,
+                    smaller,
+                )
+    return None
+
+
+def _record(
+    loaded: LoadedSpec, spec, step: str, kind: str, why: str, key: str, old, new
+) -> tuple[LoadedSpec, dict[str, Any]]:
+    log.info("%s: degrading (%s): %s %s -> %s, because %s", loaded.name, step, key, old, new, why)
+    record = {"step": step, "failure": kind, "why": why, "key": key, "from": old, "to": new}
+    return dataclasses.replace(loaded, spec=spec), record
+
+
+def classify(failed: list[str]) -> str:
+    """The failure kind of a list of failed check names."""
+    return "budget" if failed == ["stroke_budget"] else "limits"
