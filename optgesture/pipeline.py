@@ -8,6 +8,7 @@ spec's content are re-raised as :class:`SpecError` naming the file and the YAML 
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -19,6 +20,7 @@ from optgesture.goals import GoalSet
 from optgesture.legibility.cost import ImageTerm, image_term
 from optgesture.legibility.fidelity import shape_points
 from optgesture.legibility.metrics import legibility_metrics
+from optgesture.legibility.occlusion import sight_rows
 from optgesture.legibility.viewers import Audience
 from optgesture.optimize.avoid import avoid_collisions
 from optgesture.optimize.sequential import plan_sequential
@@ -188,7 +190,15 @@ def _solve_once(loaded: LoadedSpec) -> Result:
             leg.chord_weight,
             depth_only=True,
         )
-    path, timed, report = _solve_with_retries(loaded, robot, goals, step, image)
+    sight = None
+    if leg.visibility:  # keep the hands' lines of sight clear at the stroke's knots
+        stroke_knots = np.arange(kt[0], kt[-1] + 1)
+
+        def sight(X: np.ndarray) -> tuple[dict, float]:
+            rows, worst, _ = sight_rows(robot, audience, X, stroke_knots)
+            return rows, worst
+
+    path, timed, report = _solve_with_retries(loaded, robot, goals, step, image, sight)
     target_times = timed.knot_times[path.knot_of_tuple]
     plan = schedule(
         timed,
@@ -228,6 +238,7 @@ def _solve_with_retries(
     goals: GoalSet,
     step: np.ndarray | None,
     image: ImageTerm | None = None,
+    sight: Callable[[np.ndarray], tuple[dict, float]] | None = None,
 ) -> tuple[JointPath, TimedPath, Report]:
     """Optimize, retime, verify; re-solve while what failed between knots can be tightened.
 
@@ -261,7 +272,7 @@ def _solve_with_retries(
                 image=image,
                 phases=phases,
             )
-            if avoid:
+            if avoid or sight is not None:
                 path = avoid_collisions(
                     robot,
                     goals,
@@ -271,6 +282,8 @@ def _solve_with_retries(
                     midpoints=midpoints,
                     image=image,
                     phases=phases,
+                    pairs=None if avoid else np.zeros(0, int),
+                    extra=sight,
                 )
         timed, report = _retime_and_verify(loaded, robot, goals, path, opt, image)
         attempts.append(

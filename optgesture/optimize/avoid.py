@@ -15,6 +15,7 @@ The dense verification on the meshes then judges the result independently.
 from __future__ import annotations
 
 import logging
+from collections.abc import Callable
 from typing import Any
 
 import numpy as np
@@ -46,6 +47,7 @@ def avoid_collisions(
     pairs: np.ndarray | None = None,
     image: Any = None,
     phases: bool = False,
+    extra: Callable[[np.ndarray], tuple[dict, float]] | None = None,
 ) -> JointPath:
     """Re-solve until the convex proxies keep ``target`` apart at knots and mid-knots.
 
@@ -60,6 +62,9 @@ def avoid_collisions(
         pairs: the geometry pairs to keep apart (default: every active pair).
         image: as for :func:`optimize` (the viewers' image-plane term).
         phases: as for :func:`optimize` (the rest knots at both ends are held).
+        extra: more rows to keep, re-linearized each iteration: ``extra(angles)`` returns
+            ``(rows by key, worst)``, met when ``worst >= 0`` (the hands' lines of sight,
+            :func:`optgesture.legibility.occlusion.sight_rows`).
 
     Returns:
         The last solution. ``stats["iterations"]`` and ``stats["solve_time"]`` add up the
@@ -70,7 +75,7 @@ def avoid_collisions(
     """
     model = collision_model(robot)
     pairs = active_pairs(model) if pairs is None else pairs
-    if not len(pairs):
+    if not len(pairs) and extra is None:
         return path
     target = settings.collision_distance
     rows: dict[tuple, tuple[int, np.ndarray, np.ndarray, float]] = {}
@@ -83,10 +88,15 @@ def avoid_collisions(
         X = path.angles
         K = len(X)
         samples = np.vstack([X, 0.5 * (X[:-1] + X[1:])])
-        lins = linearize(robot, model, samples, target + ACTIVATION, pairs=pairs)
+        lins = (
+            linearize(robot, model, samples, target + ACTIVATION, pairs=pairs) if len(pairs) else []
+        )
         worst = min((lin.distance for lin in lins), default=np.inf)
-        if worst >= target - TOLERANCE or iterations == MAX_ITERATIONS:
+        more, more_worst = extra(X) if extra is not None else ({}, np.inf)
+        met = worst >= target - TOLERANCE and more_worst >= -TOLERANCE
+        if met or iterations == MAX_ITERATIONS:
             break
+        rows.update({("extra", *key): row for key, row in more.items()})
         held = np.zeros(K, dtype=bool)  # knots the NLP cannot move: no rows there
         if phases:
             held[0] = held[-1] = True
@@ -126,11 +136,18 @@ def avoid_collisions(
         iterations += 1
         extra_time += path.stats["solve_time"]
         extra_iter += path.stats["iterations"]
-        log.info("collision iteration %d: closest proxies %.1f mm", iterations, 1e3 * worst)
+        log.info(
+            "collision iteration %d: closest proxies %.1f mm, sight lines %.1f mm",
+            iterations,
+            1e3 * worst,
+            1e3 * more_worst,
+        )
     first_time, first_iter = stats["solve_time"], stats["iterations"]
     stats.update(path.stats)  # status and objective of the last solve
     stats["collision_iterations"] = iterations
     stats["collision_failure"] = failed
+    if extra is not None:
+        stats["sight_min_clearance_m"] = float(more_worst)
     stats["collision_min_distance_m"] = float(worst)
     stats["collision_solve_time"] = extra_time
     stats["collision_solve_iterations"] = extra_iter

@@ -327,6 +327,9 @@ class LegibilitySpec(_Strict):
         chord_weight: weight of the hands' positions half-way between knots against the
             chord between the neighbouring targets, across the lines of sight [1/m^2]: the
             stroke between two targets reads as the shape's edge.
+        visibility: keep each hand in every viewer's sight at the stroke's knots: the line
+            of sight clears the other links' convex proxies by 2 cm (linearized rows in the
+            collision outer loop; joint planner only).
         viewpoint: ``auto``: without ``object.rotation_deg``, search the rotation whose view
             is most identifiable for the audience (:mod:`optgesture.legibility.viewpoint`);
             ``fixed``: unrotated.
@@ -336,6 +339,7 @@ class LegibilitySpec(_Strict):
     weight: Annotated[float, Field(ge=0, le=1), _NO_BOOL] = 0.0
     chord_weight: NonNegative = 0.0
     viewpoint: Literal["auto", "fixed"] = "auto"
+    visibility: bool = False
 
 
 class DegradationSpec(_Strict):
