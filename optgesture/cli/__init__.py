@@ -132,6 +132,26 @@ def _print_result(result) -> None:  # noqa: ANN001 - Result, imported lazily
     if not tm.duration_feasible:
         dur += f" [red]- requested {tm.requested_duration:.3f} s is infeasible[/]"
     table.add_row("duration", dur)
+    plan = getattr(result, "schedule", None)
+    if plan is not None:
+        ph = plan.phases
+        table.add_row(
+            "phases",
+            f"preparation {ph['preparation']:.2f} s, stroke {ph['stroke']:.2f} s, "
+            f"retraction {ph['retraction']:.2f} s",
+        )
+        if plan.speech_start is not None:
+            table.add_row("speech", f"starts at {plan.speech_start:+.3f} s (trajectory time)")
+    if "fidelity" in m:
+        seen = ", ".join(
+            f"{name} {100 * m[f'visible_{name}']:.0f}%" for name in result.robot.effector_names
+        )
+        table.add_row("legibility", f"fidelity {m['fidelity']:.4f}; in sight: {seen}")
+    for step in getattr(result, "degradation", []):
+        table.add_row(
+            "[yellow]degraded[/]",
+            f"{step['step']}: {step['key']} {step['from']} -> {step['to']} ({step['why']})",
+        )
     table.add_row(
         "position error",
         f"max {m['position_error_max_mm']:.2f} mm, mean {m['position_error_mean_mm']:.2f} mm",
