@@ -54,50 +54,34 @@ def next_step(
         return None
     steps = ["smaller"] if kind == "workspace" else list(d.steps)
     for step in steps:
+        change = None
         if step == "fewer_points":
             n = s.sampling.n
             half = max(d.min_points, (n // 2) // n_effectors * n_effectors)
-            if half < n and half >= n_effectors:
-                new = s.model_copy(update={"sampling": s.sampling.model_copy(update={"n": half})})
-                return _record(loaded, new, step, kind, why, "sampling.n", n, half)
+            if n_effectors <= half < n:
+                change = ("sampling", "n", n, half)
         elif step == "simplify" and s.object.mesh is not None and s.object.simplify in SIMPLER:
-            old = s.object.simplify
-            simpler = SIMPLER[old]
-            obj = s.object.model_copy(update={"simplify": simpler})
-            return _record(
-                loaded,
-                s.model_copy(update={"object": obj}),
-                step,
-                kind,
-                why,
-                "object.simplify",
-                old,
-                simpler,
-            )
+            change = ("object", "simplify", s.object.simplify, SIMPLER[s.object.simplify])
         elif step == "smaller":
             size = s.object.size or gesture_size
             first = original.spec.object.size or gesture_size
-            smaller = size * SHRINK
-            if smaller >= d.min_scale * first - 1e-12:
-                obj = s.object.model_copy(update={"size": smaller})
-                return _record(
-                    loaded,
-                    s.model_copy(update={"object": obj}),
-                    step,
-                    kind,
-                    why,
-                    "object.size",
-                    size,
-                    smaller,
-                )
+            if size * SHRINK >= d.min_scale * first - 1e-12:
+                change = ("object", "size", size, size * SHRINK)
+        if change is not None:
+            return _apply(loaded, step, kind, why, *change)
     return None
 
 
-def _record(
-    loaded: LoadedSpec, spec, step: str, kind: str, why: str, key: str, old, new
+def _apply(
+    loaded: LoadedSpec, step: str, kind: str, why: str, section: str, key: str, old, new
 ) -> tuple[LoadedSpec, dict[str, Any]]:
-    log.info("%s: degrading (%s): %s %s -> %s, because %s", loaded.name, step, key, old, new, why)
-    record = {"step": step, "failure": kind, "why": why, "key": key, "from": old, "to": new}
+    """The spec with ``section.key = new``, and the step's record."""
+    s = loaded.spec
+    part = getattr(s, section).model_copy(update={key: new})
+    spec = s.model_copy(update={section: part})
+    name = f"{section}.{key}"
+    log.info("%s: degrading (%s): %s %s -> %s, because %s", loaded.name, step, name, old, new, why)
+    record = {"step": step, "failure": kind, "why": why, "key": name, "from": old, "to": new}
     return dataclasses.replace(loaded, spec=spec), record
 
 
