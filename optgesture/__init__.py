@@ -19,6 +19,12 @@ from typing import TYPE_CHECKING, Any
 __version__ = "0.1.0"
 
 _EXPORTS = {
+    "CatalogError": "optgesture.errors",
+    "LanguageError": "optgesture.errors",
+    "load_catalog": "optgesture.catalog",
+    "Context": "optgesture.salience",
+    "choose": "optgesture.say",
+    "gesture_spec": "optgesture.say",
     "MeshError": "optgesture.errors",
     "OptGestureError": "optgesture.errors",
     "RetimingError": "optgesture.errors",
@@ -44,7 +50,10 @@ _EXPORTS = {
 }
 
 __all__ = [
+    "CatalogError",
+    "Context",
     "GestureSpec",
+    "LanguageError",
     "LoadedSpec",
     "MeshError",
     "OptGestureError",
@@ -58,6 +67,9 @@ __all__ = [
     "UnknownNameError",
     "UnreachableTargetsError",
     "VerificationError",
+    "choose",
+    "gesture_spec",
+    "load_catalog",
     "__version__",
     "json_schema",
     "load_robot",
@@ -70,7 +82,10 @@ __all__ = [
 ]
 
 if TYPE_CHECKING:
+    from optgesture.catalog import load_catalog
     from optgesture.errors import (
+        CatalogError,
+        LanguageError,
         MeshError,
         OptGestureError,
         RetimingError,
@@ -85,6 +100,8 @@ if TYPE_CHECKING:
     from optgesture.io.trajectory import read_trajectory, write_trajectory
     from optgesture.pipeline import Result, solve
     from optgesture.robot.model import Robot, load_robot
+    from optgesture.salience import Context
+    from optgesture.say import choose, gesture_spec
     from optgesture.spec import (
         GestureSpec,
         LoadedSpec,

@@ -43,6 +43,14 @@ class RobotConfigError(SpecError):
     """A robot config (robots/*.yaml) is malformed or does not match its URDF."""
 
 
+class CatalogError(SpecError):
+    """An object catalog file (YAML) is malformed: duplicate names, missing files, bad sizes."""
+
+
+class LanguageError(OptGestureError):
+    """An utterance names nothing the robot can gesture (the message says why)."""
+
+
 class UnknownNameError(OptGestureError):
     """A name (robot, frame, joint, primitive...) is not among the valid ones."""
 

@@ -276,3 +276,4 @@ if __name__ == "__main__":
 
 # the output commands register themselves on ``app``
 from optgesture.cli import outputs as _outputs  # noqa: E402, F401
+from optgesture.cli import say as _say  # noqa: E402, F401

@@ -1,0 +1,110 @@
+"""``optgesture say``: from what the robot will say to a verified gesture, with its reasons."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.markup import escape
+from rich.table import Table
+
+import optgesture.cli as _cli
+from optgesture.cli import (
+    EXIT_FAILED,
+    Verbose,
+    _bad_input,
+    _output_dir,
+    _print_result,
+    _setup_logging,
+    app,
+)
+from optgesture.errors import LanguageError, OptGestureError, RetimingError, SolveError
+from optgesture.io.atomic import write_atomic
+
+
+@app.command()
+def say(
+    utterance: Annotated[str, typer.Argument(help='What the robot says ("This is a ball").')],
+    robot: Annotated[str, typer.Option("--robot", help="Robot name or config.")] = "pr2",
+    output: Annotated[Path, typer.Option("--output", "-o", help="Output folder.")] = Path("out"),
+    noun: Annotated[str | None, typer.Option(help="The noun to gesture.")] = None,
+    viewers: Annotated[int | None, typer.Option(help="How many people watch.", min=1)] = None,
+    setting: Annotated[str | None, typer.Option(help="public | one_to_one")] = None,
+    importance: Annotated[
+        float | None, typer.Option(help="How important the word is, 0..1.", min=0, max=1)
+    ] = None,
+    strategy: Annotated[str | None, typer.Option(help="form | use")] = None,
+    catalog: Annotated[
+        list[Path] | None, typer.Option("--catalog", help="Extra catalog YAML (repeatable).")
+    ] = None,
+    seed: Annotated[int, typer.Option(help="Breaks ties among equal candidates.")] = 0,
+    verbose: Verbose = 0,
+) -> None:
+    """Choose the object the utterance presents and gesture it.
+
+    Writes OUTPUT/trajectory.json and OUTPUT/choices.json (every choice and why).
+    """
+    from optgesture.io.trajectory import write_trajectory
+    from optgesture.pipeline import solve as solve_spec
+    from optgesture.robot.model import load_robot
+    from optgesture.salience import Context
+    from optgesture.say import choose, gesture_spec
+    from optgesture.spec import spec_from_dict
+
+    _setup_logging(verbose)
+    for name, value, valid in (
+        ("--setting", setting, ("public", "one_to_one")),
+        ("--strategy", strategy, ("form", "use")),
+    ):
+        if value is not None and value not in valid:
+            raise _bad_input(f"{name}: '{value}' is not one of {', '.join(valid)}")
+    context = Context(viewers, setting, importance, strategy, seed=seed)
+    try:
+        rob = load_robot(robot)
+        folder = _output_dir(output)
+        decision = choose(utterance, rob, context, catalog or [], noun)
+    except LanguageError as exc:
+        if str(exc).endswith("no gesture"):
+            _cli.out.print(f"no gesture: {escape(str(exc))}")
+            raise typer.Exit(0) from None
+        raise _bad_input(exc) from None
+    except OptGestureError as exc:
+        raise _bad_input(exc) from None
+    report = decision.report()
+    _print_choices(report)
+    spec = gesture_spec(decision, rob, context, folder)
+    try:
+        with _cli.err.status(f"solving {spec['name']} ..."):
+            result = solve_spec(spec_from_dict(spec, source="say", base_dir=folder))
+    except (SolveError, RetimingError) as exc:
+        _cli.err.print(f"[bold red]failed:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
+        raise typer.Exit(EXIT_FAILED) from None
+    except OptGestureError as exc:
+        raise _bad_input(exc) from None
+    _print_result(result)
+    report["verified"] = result.verified
+    report["degradation"] = list(result.degradation)
+    write_atomic(folder / "choices.json", json.dumps(report, indent=1) + "\n")
+    name = "trajectory.json" if result.verified else "trajectory.unverified.json"
+    write_trajectory(result, folder / name)
+    _cli.out.print(f"wrote {escape(str(folder / 'choices.json'))} and {escape(str(folder / name))}")
+    if not result.verified:
+        raise typer.Exit(EXIT_FAILED)
+
+
+def _print_choices(report: dict) -> None:
+    table = Table(title=f"'{report['utterance']}' -> {report['category']}")
+    for col in ("object", "repr.", "interaction", "strategy", "speech", "kinematic", "total"):
+        table.add_column(col)
+    for c in report["candidates"]:
+        s = c["scores"]
+        table.add_row(
+            c["object"],
+            c["representation"],
+            *(f"{s[f]:.2f}" for f in ("interaction", "strategy", "speech", "kinematic")),
+            f"{c['total']:.3f}",
+        )
+    _cli.out.print(table)
+    _cli.out.print(escape(report["why"]))

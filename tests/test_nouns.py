@@ -1,0 +1,47 @@
+"""Noun phrases: determiners, adjectives, plurals, counts, and the presented one."""
+
+import pytest
+
+from optgesture.language.lexicon import singular
+from optgesture.language.nouns import noun_phrases
+
+
+@pytest.mark.parametrize(
+    ("word", "one"),
+    [
+        ("balls", "ball"),
+        ("boxes", "box"),
+        ("dice", "die"),
+        ("cherries", "cherry"),
+        ("knives", "knife"),
+        ("glass", "glass"),
+        ("torus", "torus"),
+        ("ball", "ball"),
+        ("dishes", "dish"),
+        ("tori", "torus"),
+        ("ss", "ss"),
+    ],
+)
+def test_singular(word, one):
+    assert singular(word) == one
+
+
+def test_head_is_the_last_content_word():
+    (p,) = noun_phrases("This is a big red ball.")
+    assert p.words == ("big", "red", "ball") and p.head == "ball" and p.presented
+    assert p.compound == "red ball" and not p.plural and p.count is None
+
+
+def test_plural_and_count():
+    (p,) = noun_phrases("These are two boxes")
+    assert p.head == "box" and p.plural and p.count == 2 and p.presented
+
+
+def test_the_presented_phrase_comes_first():
+    ps = noun_phrases("My friend said that this is a tennis ball, not a cube")
+    assert ps[0].head == "ball" and ps[0].presented and ps[0].compound == "tennis ball"
+    assert "cube" in [p.head for p in ps[1:]] and not any(p.presented for p in ps[1:])
+
+
+def test_no_nouns():
+    assert noun_phrases("Hello, how are you?") == []

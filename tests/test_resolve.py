@@ -1,0 +1,105 @@
+"""From utterances to catalog categories and named objects; and the bad ones."""
+
+import pytest
+
+from optgesture.catalog import load_catalog
+from optgesture.errors import LanguageError
+from optgesture.language import resolve
+
+
+@pytest.fixture(scope="module")
+def catalog():
+    return load_catalog()
+
+
+@pytest.mark.parametrize(
+    ("utterance", "category", "named", "how"),
+    [
+        ("This is a ball", "ball", None, "category"),
+        ("These are two boxes.", "box", None, "category"),
+        ("Look at the big red tennis ball!", "ball", "tennis ball", "name"),
+        ("I found an orb in the garden", "ball", None, "lexicon"),
+        ("Here is my coffee mug and a bottle", "mug", "mug", "alias"),
+        ("it's a donut", "ring", "donut", "name"),
+        ("these are dice", "box", "cube", "alias"),
+        ("Look at these stars", "star", "star", "name"),
+        ("That is a traffic cone", "cone", "traffic cone", "name"),
+        ("This crate is heavy", "box", None, "lexicon"),
+        ("Here is a heart for you", "heart", "heart", "name"),
+    ],
+)
+def test_utterance_to_category(catalog, utterance, category, named, how):
+    r = resolve(utterance, catalog)
+    assert (r.category, r.named.name if r.named else None, r.how) == (category, named, how)
+    assert r.keyword.lower() in utterance.lower()  # the stroke goes with a spoken word
+
+
+def test_caller_names_the_noun(catalog):
+    r = resolve("Here is my coffee mug and a bottle", catalog, noun="bottle")
+    assert r.category == "bottle" and r.named.name == "bottle"
+    with pytest.raises(LanguageError, match="'vase' is not in the utterance"):
+        resolve("Here is a bottle", catalog, noun="vase")
+
+
+def test_unknown_noun_lists_the_nearest(catalog):
+    with pytest.raises(LanguageError) as exc:
+        resolve("This is a bal", catalog)
+    msg = str(exc.value)
+    assert "unknown object 'bal'" in msg and "ball" in msg and "\n" not in msg
+
+
+@pytest.mark.parametrize("utterance", ["", "   ", None, 42])
+def test_empty_or_not_text(catalog, utterance):
+    with pytest.raises(LanguageError, match="empty"):
+        resolve(utterance, catalog)
+
+
+def test_no_noun_no_gesture(catalog):
+    with pytest.raises(LanguageError, match="no gesture$"):
+        resolve("Hello, how are you?", catalog)
+
+
+NOUNS = [
+    "ball",
+    "tennis ball",
+    "basketball",
+    "rugby ball",
+    "box",
+    "cube",
+    "shoebox",
+    "crate",
+    "pyramid",
+    "can",
+    "soda can",
+    "drum",
+    "cone",
+    "traffic cone",
+    "ring",
+    "donut",
+    "hoop",
+    "mug",
+    "cup",
+    "bottle",
+    "star",
+    "heart",
+    "orb",
+    "parcel",
+    "wheel",
+]
+FRAMES = [
+    "This is a {}.",
+    "Look at this big red {}!",
+    "Here is my old {} from the attic",
+    "These are two {}s",
+]
+
+
+@pytest.mark.parametrize("frame", FRAMES)
+def test_frames_and_nouns(catalog, frame):
+    """The benchmark's 100 utterances: each finds its noun's category (and the named object
+    when the noun names one)."""
+    for noun in NOUNS:
+        r = resolve(frame.format(noun), catalog)
+        assert r.category == catalog.words[noun], (frame, noun)
+        if noun in catalog.names:
+            assert r.named is catalog.names[noun], (frame, noun)

@@ -1,0 +1,106 @@
+"""``optgesture say`` and the library's choose: all four modules, and the bad inputs."""
+
+import json
+
+import pytest
+
+from optgesture.errors import LanguageError
+from optgesture.robot.model import load_robot
+from optgesture.salience import Context
+from optgesture.say import choose, gesture_spec
+from tests.test_cli import assert_bad_input, invoke
+from tests.utils import DATA, write_yaml
+
+EXTRA = DATA / "catalog" / "extra.yaml"
+
+
+def test_choose_reports_every_choice():
+    d = choose("These are two boxes", "pr2", Context(seed=1))
+    rep = d.report()
+    assert rep["category"] == "box" and rep["nouns"][0]["count"] == 2
+    assert {c["object"] for c in rep["candidates"]} == {"cube", "shoebox"}
+    assert rep["chosen"]["object"] == rep["candidates"][0]["object"]
+    assert "box" in rep["why"] and set(rep["candidates"][0]["scores"]) == {
+        "interaction",
+        "strategy",
+        "speech",
+        "kinematic",
+    }
+
+
+def test_outline_spec_is_a_slab_facing_the_viewer(tmp_path):
+    d = choose("Look at this star", "pr2")
+    spec = gesture_spec(d, load_robot("pr2"), None, tmp_path)
+    assert spec["sampling"]["mode"] == "outline" and spec["object"]["rotation_deg"] == [0, 0, 0]
+    assert (tmp_path / "star_outline.obj").is_file()
+    assert spec["timing"]["keyword"] == "star"
+
+
+def test_say_writes_a_verified_gesture_and_its_choices(tmp_path):
+    r = invoke("say", "This is a ball", "-o", tmp_path, "--seed", "1")
+    assert r.exit_code == 0, r.output
+    choices = json.loads((tmp_path / "choices.json").read_text())
+    doc = json.loads((tmp_path / "trajectory.json").read_text())
+    assert choices["verified"] and choices["category"] == "ball"
+    chosen = choices["chosen"]["object"]
+    assert doc["spec"]["name"] == f"say_{chosen.replace(' ', '_')}"
+    assert doc["timing"]["speech"]["keyword"] == "ball"
+    assert (
+        abs(
+            doc["timing"]["sync_points"]["stroke_start"]
+            - next(w["start"] for w in doc["timing"]["speech"]["words"] if w["word"] == "ball")
+        )
+        <= 0.02
+    )
+
+
+def test_user_catalog_on_the_command_line(tmp_path):
+    r = invoke(
+        "say",
+        "Here is a medal",
+        "-o",
+        tmp_path,
+        "--catalog",
+        EXTRA,
+        "--viewers",
+        "4",
+        "--setting",
+        "public",
+    )
+    assert r.exit_code in (0, 1), r.output
+    choices = json.loads((tmp_path / "choices.json").read_text())
+    chosen = choices["chosen"]
+    assert (chosen["object"], chosen["representation"]) == ("badge", "form")  # public: 3D
+
+
+def test_no_noun_is_no_gesture(tmp_path):
+    r = invoke("say", "Hello, how are you?", "-o", tmp_path)
+    assert r.exit_code == 0 and "no gesture" in r.output
+    assert not (tmp_path / "trajectory.json").exists()
+
+
+@pytest.mark.parametrize(
+    ("args", "mentions"),
+    [
+        (["say", ""], ("empty",)),
+        (["say", "This is a zebra"], ("unknown object 'zebra'", "known categories")),
+        (["say", "This is a ball", "--robot", "r2d2"], ("r2d2",)),
+        (["say", "This is a ball", "--setting", "stadium"], ("--setting", "public")),
+    ],
+)
+def test_bad_input(tmp_path, args, mentions):
+    r = invoke(*args, "-o", tmp_path)
+    assert_bad_input(r, *mentions)
+    assert not any(tmp_path.iterdir())  # nothing half-written
+
+
+def test_bad_catalog_names_file_and_key(tmp_path):
+    cat = write_yaml(tmp_path, "objects:\n  - {name: a, category: x, size: 0}\n", "bad.yaml")
+    r = invoke("say", "This is a ball", "--catalog", cat, "-o", tmp_path / "out")
+    line = assert_bad_input(r, "bad.yaml", "objects[0]")
+    assert "size" in line or "form" in line
+
+
+def test_library_raises_typed_errors():
+    with pytest.raises(LanguageError):
+        choose("", "pr2")
