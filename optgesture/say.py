@@ -25,6 +25,8 @@ from optgesture.salience.factors import budget, traced_size
 log = logging.getLogger(__name__)
 
 POINTS = {"form": 24, "outline": 16}
+AUDIENCE_DISTANCE = 2.0  # [m] in front of the gesture space, for several viewers
+SEAT = 0.6  # [m] between viewers in that row
 
 
 @dataclass(frozen=True)
@@ -146,6 +148,15 @@ def gesture_spec(
             "stroke_budget": budget(0.5 if ctx.importance is None else ctx.importance),
         },
     }
+    if ctx.viewers is not None and ctx.viewers > 1:  # an audience: a row of seats in front
+        centre = list(robot.config.gesture_space.centre)
+        spec["audience"] = {
+            "area": {
+                "centre": [centre[0] + AUDIENCE_DISTANCE, centre[1], centre[2]],
+                "size": [0.0, SEAT * (ctx.viewers - 1)],
+                "n": [1, min(ctx.viewers, 16)],
+            }
+        }
     if c.representation == "outline":
         path = Path(folder or ".") / f"{e.name.replace(' ', '_')}_outline.obj"
         write_atomic(path, trimesh.exchange.obj.export_obj(e.meshes["outline"]))

@@ -104,3 +104,13 @@ def test_bad_catalog_names_file_and_key(tmp_path):
 def test_library_raises_typed_errors():
     with pytest.raises(LanguageError):
         choose("", "pr2")
+
+
+def test_weights_and_audience(tmp_path):
+    d = choose("Look at the ring", "pr2", Context(importance=0.0, weights={"speech": 0.0}))
+    assert d.chosen.entry.name == "hoop"  # without speech, the larger ring's scale fit wins
+    spec = gesture_spec(d, load_robot("pr2"), Context(viewers=3), tmp_path)
+    area = spec["audience"]["area"]
+    assert area["n"] == [1, 3] and area["size"] == [0.0, pytest.approx(1.2)]
+    r = invoke("say", "This is a ball", "--weight", "speed=2", "-o", tmp_path / "w")
+    assert_bad_input(r, "speed", "kinematic")

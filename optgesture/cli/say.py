@@ -22,6 +22,7 @@ from optgesture.cli import (
 )
 from optgesture.errors import LanguageError, OptGestureError, RetimingError, SolveError
 from optgesture.io.atomic import write_atomic
+from optgesture.salience.rank import FACTORS
 
 
 @app.command()
@@ -40,6 +41,10 @@ def say(
         list[Path] | None, typer.Option("--catalog", help="Extra catalog YAML (repeatable).")
     ] = None,
     seed: Annotated[int, typer.Option(help="Breaks ties among equal candidates.")] = 0,
+    weight: Annotated[
+        list[str] | None,
+        typer.Option("--weight", help="A factor's weight, FACTOR=VALUE (repeatable)."),
+    ] = None,
     verbose: Verbose = 0,
 ) -> None:
     """Choose the object the utterance presents and gesture it.
@@ -60,7 +65,20 @@ def say(
     ):
         if value is not None and value not in valid:
             raise _bad_input(f"{name}: '{value}' is not one of {', '.join(valid)}")
-    context = Context(viewers, setting, importance, strategy, seed=seed)
+    weights = {}
+    for item in weight or []:
+        name, _, value = item.partition("=")
+        if name not in FACTORS:
+            raise _bad_input(
+                f"--weight {item}: unknown factor '{name}'; factors: {', '.join(FACTORS)}"
+            )
+        try:
+            weights[name] = float(value)
+        except ValueError:
+            raise _bad_input(f"--weight {item}: '{value}' is not a number") from None
+        if weights[name] < 0:
+            raise _bad_input(f"--weight {item}: a weight must be >= 0")
+    context = Context(viewers, setting, importance, strategy, weights, seed)
     try:
         rob = load_robot(robot)
         folder = _output_dir(output)
