@@ -55,7 +55,7 @@ def next_step(
     steps = ["smaller"] if kind == "workspace" else list(d.steps)
     for step in steps:
         change = None
-        if step == "fewer_points":
+        if step == "fewer_points" and s.object.keyframes is None:
             n = s.sampling.n
             half = max(d.min_points, (n // 2) // n_effectors * n_effectors)
             if n_effectors <= half < n:

@@ -18,7 +18,7 @@ from optgesture.degrade import classify, next_step
 from optgesture.errors import SolveError, UnreachableTargetsError
 from optgesture.goals import GoalSet
 from optgesture.legibility.cost import ImageTerm, image_term
-from optgesture.legibility.fidelity import shape_points
+from optgesture.legibility.fidelity import keyframe_path, shape_points
 from optgesture.legibility.metrics import legibility_metrics
 from optgesture.legibility.occlusion import sight_rows
 from optgesture.legibility.viewers import Audience
@@ -220,7 +220,10 @@ def _solve_once(loaded: LoadedSpec) -> Result:
         )
         checks.append(check)
         metrics.update(found)
-    shape = shape_points(obj.mesh, obj.T_base_object, s.sampling.mode, audience.direction)
+    if s.object.keyframes is not None:  # a use gesture: its shape is the keyframes' path
+        shape = keyframe_path(goals.positions)
+    else:
+        shape = shape_points(obj.mesh, obj.T_base_object, s.sampling.mode, audience.direction)
     metrics.update(
         legibility_metrics(robot, audience, timed.times, timed.positions, plan.stroke, shape)
     )

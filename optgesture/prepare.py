@@ -73,9 +73,52 @@ def resolve_robot(loaded: LoadedSpec) -> Robot:
         ) from None
 
 
+def keyframe_points(loaded: LoadedSpec, robot: Robot) -> np.ndarray:
+    """(M, n, 3) keyframe positions relative to the centre [m], scaled to ``object.size``.
+
+    Raises:
+        SpecError: a keyframe without one position per hand (``object.keyframes[i]``).
+
+    """
+    o = loaded.spec.object
+    n = robot.n_effectors
+    for i, kf in enumerate(o.keyframes or []):
+        if len(kf) != n:
+            raise SpecError(
+                loaded.source,
+                f"object.keyframes[{i}]",
+                f"{len(kf)} positions; robot {robot.name} has {n} hands "
+                f"({', '.join(robot.effector_names)}): one position each",
+            )
+    P = np.asarray(o.keyframes, float)
+    extent = float(np.ptp(P.reshape(-1, 3), axis=0).max())
+    if o.size is not None and extent > 0:
+        P = P * (o.size / extent)
+    return P
+
+
+def _keyframe_object(loaded: LoadedSpec, robot: Robot) -> PlacedObject:
+    """A use gesture: the keyframes, and their convex hull as the object's stand-in shape."""
+    P = keyframe_points(loaded, robot).reshape(-1, 3)
+    try:
+        mesh = trimesh.convex.convex_hull(P) if len(P) >= 4 else None
+    except Exception:  # noqa: BLE001 - qhull: flat or repeated points
+        mesh = None
+    if mesh is None or mesh.volume <= 1e-12:
+        mesh = trimesh.creation.icosphere(1, radius=max(np.ptp(P, axis=0).max(), 0.02) / 2)
+        mesh.apply_translation(P.mean(axis=0))
+    T = np.eye(4)
+    o = loaded.spec.object
+    T[:3, 3] = o.centre if o.centre is not None else robot.config.gesture_space.centre
+    size = float(max(np.ptp(P, axis=0).max(), 1e-3))
+    return PlacedObject("keyframes", mesh, size, T, np.eye(4))
+
+
 def place_object(loaded: LoadedSpec, robot: Robot) -> PlacedObject:
     """Build or load the object, normalize its size and place it in the gesture space."""
     o = loaded.spec.object
+    if o.keyframes is not None:
+        return _keyframe_object(loaded, robot)
     src, key = loaded.source, "object"
     try:
         if o.primitive is not None:
@@ -141,7 +184,8 @@ def orient_object(
 ) -> tuple[PlacedObject, View | None]:
     """Turn the object's most identifiable view to the audience, unless the spec fixes it."""
     s = loaded.spec
-    if s.object.rotation_deg is not None or s.legibility.viewpoint != "auto":
+    fixed = s.object.rotation_deg is not None or s.object.keyframes is not None
+    if fixed or s.legibility.viewpoint != "auto":
         return obj, None
     view = best_view(obj.mesh, audience.direction, exclude=s.object.primitive)
     T = obj.T_base_object.copy()
@@ -207,6 +251,12 @@ def sample_object(loaded: LoadedSpec, obj: PlacedObject, robot: Robot | None = N
     Without a robot, the unset view direction is +x.
     """
     s = loaded.spec.sampling
+    if loaded.spec.object.keyframes is not None and robot is not None:
+        P = keyframe_points(loaded, robot).reshape(-1, 3)
+        away = P - P.mean(axis=0)
+        norm = np.linalg.norm(away, axis=1, keepdims=True)
+        normals = np.where(norm > 1e-9, away / np.maximum(norm, 1e-12), [1.0, 0.0, 0.0])
+        return Samples(P, normals, "surface")
     if robot is not None:
         direction = view_direction(loaded, robot, obj)
     else:
@@ -239,6 +289,11 @@ def effector_sides(robot: Robot) -> np.ndarray:
 def make_goals(loaded: LoadedSpec, robot: Robot, obj: PlacedObject, samples: Samples) -> GoalSet:
     """Group, order and orient the goals; check the knots and the arms' reach."""
     g, sag = loaded.spec.goals, robot.config.sagittal
+    manual, order = g.tuples, g.order
+    if loaded.spec.object.keyframes is not None:  # in the given order, one column per hand
+        n = robot.n_effectors
+        M = len(samples) // n
+        manual, order = [[m * n + e for e in range(n)] for m in range(M)], list(range(M))
     try:
         goals = build_goalset(
             samples,
@@ -249,8 +304,8 @@ def make_goals(loaded: LoadedSpec, robot: Robot, obj: PlacedObject, samples: Sam
             sag.point,
             sag.normal,
             grouping=g.grouping,
-            manual_tuples=g.tuples,
-            order=g.order,
+            manual_tuples=manual,
+            order=order,
         )
     except GoalError as exc:
         msg = str(exc)

@@ -140,7 +140,7 @@ def gesture_spec(
         "object": {"size": traced_size(e.spec.size, robot)},
         "sampling": {
             "mode": "surface" if c.representation == "form" else "outline",
-            "n": POINTS[c.representation],
+            "n": POINTS.get(c.representation, 24),
         },
         "timing": {
             "utterance": decision.resolution.utterance,
@@ -157,6 +157,12 @@ def gesture_spec(
                 "n": [1, min(ctx.viewers, 16)],
             }
         }
+    if c.representation == "use":
+        kf = [list(map(list, k)) for k in e.spec.use.keyframes] * e.spec.use.repeat
+        spec["object"] = {"keyframes": kf}
+        spec["sampling"] = {"mode": "surface", "n": len(kf) * robot.n_effectors}
+        spec["optimization"] = {"orientation": "none"}  # a hand's path, no surface to face
+        return spec
     if c.representation == "outline":
         path = Path(folder or ".") / f"{e.name.replace(' ', '_')}_outline.obj"
         write_atomic(path, trimesh.exchange.obj.export_obj(e.meshes["outline"]))

@@ -95,3 +95,24 @@ def test_requested_stroke_duration_in_the_pipeline():
     start, end = slow.schedule.stroke
     assert np.isclose(end - start, 7.0, atol=1e-6)
     assert slow.timed.duration > 7.0  # preparation and retraction around it
+
+
+def test_reversals_split_the_stroke():
+    """A path that turns back (a hammer's swing) stops at each turn: TOPP-RA cannot time a
+    smooth path through a point where every joint reverses at once."""
+    up, down = np.array([0.2, 0.5, 0.0]), np.array([0.2, 0.1, 0.0])
+    X = np.vstack([np.zeros(3), up, down, up, down, np.zeros(3)])
+    timed, (t0, t1) = with_phases(X, 1, 4, V, A, None, 200.0)
+    for k in (2, 3):  # the turns
+        assert np.allclose(timed.evaluate(timed.knot_times[k], 1), 0, atol=1e-6)
+    assert np.allclose(timed.evaluate(timed.knot_times), X, atol=1e-6)
+
+
+def test_a_still_joint_does_not_break_the_retiming():
+    """Joints that move by solver noise only (1e-5 rad against 0.3 rad) are eased along."""
+    from optgesture.timing.retime import retime
+
+    q = np.array([[0.0, 0.0, 1.0], [1e-5, 0.3, 1.0]])
+    timed = retime(q, V, A, rate=200.0)
+    assert np.allclose(timed.positions[[0, -1]], q, atol=1e-12)
+    assert np.all(np.abs(timed.velocities) <= V * (1 + 1e-6))

@@ -26,8 +26,15 @@ def test_interaction():
 
 
 def test_strategy():
-    assert f.strategy(False, "form") == f.strategy(False, None) == 1.0
+    assert f.strategy(False, "form") == f.strategy(False, None) == f.strategy(True, None) == 1.0
     assert f.strategy(True, "use") == 1.0 and f.strategy(False, "use") == f.USE_FALLBACK
+    assert f.strategy(True, "form") == f.FORM_FALLBACK
+
+
+def test_form_vs_use(pr2):
+    hammer = load_catalog().names["hammer"]
+    assert _names(rank([hammer], pr2, Context(strategy="use")))[0] == ("hammer", "use")
+    assert _names(rank([hammer], pr2, Context(strategy="form")))[0] == ("hammer", "form")
 
 
 def test_speech_budget_caps_complexity():

@@ -114,3 +114,16 @@ def test_weights_and_audience(tmp_path):
     assert area["n"] == [1, 3] and area["size"] == [0.0, pytest.approx(1.2)]
     r = invoke("say", "This is a ball", "--weight", "speed=2", "-o", tmp_path / "w")
     assert_bad_input(r, "speed", "kinematic")
+
+
+def test_use_gesture_is_solved_by_the_same_optimizer(tmp_path):
+    """'hammer' with the use strategy: the keyframes (left hand holds, right strikes three
+    times) become the goals; the stroke stops at each turn and every keyframe is reached."""
+    r = invoke("say", "Look at this hammer", "--strategy", "use", "-o", tmp_path)
+    assert r.exit_code == 0, r.output
+    doc = json.loads((tmp_path / "trajectory.json").read_text())
+    choices = json.loads((tmp_path / "choices.json").read_text())
+    assert choices["chosen"]["representation"] == "use"
+    assert len(doc["spec"]["object"]["keyframes"]) == 6
+    errors = [t["position_error_mm"] for t in doc["verification"]["targets"]]
+    assert len(errors) == 12 and max(errors) < 1.0

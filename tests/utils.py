@@ -157,13 +157,13 @@ BAD_INPUTS: tuple[BadInput, ...] = (
         "primitive_and_mesh",
         "object: {primitive: sphere, mesh: ball.obj}\n",
         "object",
-        ("exactly one of 'primitive' or 'mesh'",),
+        ("exactly one of 'primitive', 'mesh' or 'keyframes'",),
     ),
     BadInput(
         "neither_primitive_nor_mesh",
         "object: {size: 0.3}\n",
         "object",
-        ("exactly one of 'primitive' or 'mesh'",),
+        ("exactly one of 'primitive', 'mesh' or 'keyframes'",),
     ),
     BadInput("object_missing", "robot: pr2\n", "object", ("missing",)),
     BadInput("unknown_robot", "robot: r2d2\n" + SPHERE, "robot", ("r2d2", "baxter", "pr2")),
@@ -344,6 +344,12 @@ BAD_INPUTS: tuple[BadInput, ...] = (
         SPHERE + "timing: {stroke_budget: 0}\n",
         "timing.stroke_budget",
         ("greater than 0",),
+    ),
+    BadInput(
+        "keyframe_without_a_hand",
+        "object:\n  keyframes:\n    - [[0, 0.1, 0], [0, -0.1, 0]]\n    - [[0, 0.1, 0.1]]\n",
+        "object.keyframes[1]",
+        ("1 positions", "2 hands", "left, right"),
     ),
 )
 

@@ -36,8 +36,10 @@ class Entry:
         index: its position in that file (for error keys).
         meshes: per representation (``form``, ``outline``), its mesh with unit largest
             extent, centred; an outline is a thin slab facing +x.
-        complexity: per representation, its complexity in [0, 1].
-        samples: per representation, (24, 3) surface samples of the unit mesh.
+        complexity: per representation, its complexity in [0, 1] (``use``: keyframes
+            played / 20).
+        samples: per representation, (24, 3) surface samples of the unit mesh; for ``use``,
+            the keyframes' positions over their extent.
 
     """
 
@@ -107,6 +109,19 @@ def _load_entry(spec: EntrySpec, source: str, index: int) -> Entry:
             entry.meshes["outline"] = normalize(_outline_mesh(path), 1.0)[0]
         except (MeshError, ValueError, KeyError, ImportError) as exc:
             raise CatalogError(source, key, f"cannot read the outline {path}: {exc}") from None
+    if spec.use is not None:
+        kf = np.asarray(spec.use.keyframes, float)
+        if len({len(k) for k in spec.use.keyframes}) != 1:
+            raise CatalogError(
+                source, f"{where}.use.keyframes", "every keyframe needs as many positions"
+            )
+        pts = np.tile(kf.reshape(-1, 3), (spec.use.repeat, 1))
+        entry.samples["use"] = pts / max(float(np.ptp(pts, axis=0).max()), 1e-6)
+        entry.complexity["use"] = (
+            spec.complexity
+            if spec.complexity is not None
+            else min(1.0, len(kf) * spec.use.repeat / 20.0)
+        )
     for rep, mesh in entry.meshes.items():
         entry.complexity[rep] = (
             spec.complexity if spec.complexity is not None else complexity(front_silhouette(mesh))

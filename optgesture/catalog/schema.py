@@ -32,6 +32,20 @@ class FormSpec(_Strict):
         return self
 
 
+class UseSpec(_Strict):
+    """A *use* gesture: how the hands move when using the object (hammer -> hammering).
+
+    Attributes:
+        keyframes: goal positions, one per hand (in the robot config's order) per keyframe,
+            relative to the gesture space's centre, base frame axes [m].
+        repeat: how many times the keyframes are played.
+
+    """
+
+    keyframes: Annotated[list[list[tuple[float, float, float]]], Field(min_length=2)]
+    repeat: Annotated[int, Field(ge=1, le=10)] = 1
+
+
 class EntrySpec(_Strict):
     """One catalog object.
 
@@ -44,6 +58,7 @@ class EntrySpec(_Strict):
         size: real-world largest extent [m].
         complexity: how hard it is to trace, in [0, 1]; default: measured
             (:func:`optgesture.catalog.complexity.complexity`).
+        use: a use gesture, if it has one.
 
     """
 
@@ -54,11 +69,12 @@ class EntrySpec(_Strict):
     outline: str | None = None
     size: Annotated[float, Field(gt=0, le=3)]
     complexity: Annotated[float, Field(ge=0, le=1)] | None = None
+    use: UseSpec | None = None
 
     @model_validator(mode="after")
     def _some_shape(self) -> EntrySpec:
-        if self.form is None and self.outline is None:
-            raise ValueError("give a 'form' (3D) or an 'outline' (2D), or both")
+        if self.form is None and self.outline is None and self.use is None:
+            raise ValueError("give a 'form' (3D), an 'outline' (2D) or a 'use' gesture")
         return self
 
 

@@ -43,6 +43,16 @@ def shape_points(
     return pts @ R.T + t
 
 
+def keyframe_path(positions: np.ndarray, per_segment: int = 20) -> np.ndarray:
+    """(N, 3) dense points along each hand's polyline through its goals (a use gesture)."""
+    P = np.asarray(positions, float)  # (M, n, 3)
+    t = np.linspace(0.0, 1.0, per_segment, endpoint=False)[:, None]
+    out = [P[-1]]
+    for a, b in zip(P[:-1], P[1:], strict=True):
+        out += [a + s * (b - a) for s in t]
+    return np.concatenate(out).reshape(-1, 3)
+
+
 def fidelity(viewer: Viewer, path: np.ndarray, shape: np.ndarray) -> float:
     """Symmetric Chamfer distance in the viewer's image plane over the shape's size [-].
 

@@ -2,8 +2,9 @@
 
 - :func:`interaction`: several viewers or a public space favour 3D forms (seen from many
   sides); one-to-one favours a flat outline (quick and clear up close); no context: 1.
-- :func:`strategy`: ``form`` (trace the shape) or ``use`` (mime using it). Entries define no
-  use gestures yet, so under ``use`` every form scores :data:`USE_FALLBACK`.
+- :func:`strategy`: ``form`` (trace the shape) or ``use`` (mime using it, for entries that
+  define a use gesture). Under ``use``, shapes score :data:`USE_FALLBACK`; under ``form``, use
+  gestures score :data:`FORM_FALLBACK`; with no strategy, both 1.
 - :func:`speech`: importance in [0, 1] -> a time budget ``1 + 5 importance`` [s] -> a cap on
   complexity ``budget / 6``; a shape within the cap scores 1, above it ``cap / complexity``.
 - :func:`kinematic`: the object at its traced size (its real size, within what the robot's arms
@@ -22,6 +23,7 @@ from optgesture.robot.model import Robot
 from optgesture.robot.reach import arm_reach
 
 USE_FALLBACK = 0.0
+FORM_FALLBACK = 0.0
 BUDGET_BASE, BUDGET_SPAN = 1.0, 5.0  # [s]
 BUDGET_PER_COMPLEXITY = 6.0  # [s] of stroke per unit of complexity
 TRACED = (0.6,)  # the smallest traced size, in units of the robot's gesture-space size
@@ -41,10 +43,12 @@ def interaction(representation: str, viewers: int | None, setting: str | None) -
     return 1.0
 
 
-def strategy(has_use: bool, wanted: str | None) -> float:
-    """Gesture strategy: form (every shape can be traced) or use (only entries that define it)."""
+def strategy(is_use: bool, wanted: str | None) -> float:
+    """Gesture strategy: how well a representation (a shape or a use gesture) fits it."""
     if wanted == "use":
-        return 1.0 if has_use else USE_FALLBACK
+        return 1.0 if is_use else USE_FALLBACK
+    if wanted == "form":
+        return FORM_FALLBACK if is_use else 1.0
     return 1.0
 
 

@@ -41,7 +41,7 @@ class Choice:
 
     Attributes:
         entry: the catalog object.
-        representation: ``form`` (3D) or ``outline`` (2D).
+        representation: ``form`` (3D), ``outline`` (2D) or ``use`` (mime using it).
         scores: per factor, its score in [0, 1].
         total: the weighted mean [0, 1].
 
@@ -63,10 +63,10 @@ def rank(candidates: list[Entry], robot: Robot, context: Context) -> list[Choice
     total_w = sum(w.values()) or 1.0
     out = []
     for entry in candidates:
-        for rep in entry.meshes:
+        for rep in [*entry.meshes, *(["use"] if entry.spec.use is not None else [])]:
             s = {
                 "interaction": factors.interaction(rep, context.viewers, context.setting),
-                "strategy": factors.strategy(False, context.strategy),
+                "strategy": factors.strategy(rep == "use", context.strategy),
                 "speech": factors.speech(entry.complexity[rep], context.importance),
                 "kinematic": factors.kinematic(entry.samples[rep], entry.spec.size, robot),
             }

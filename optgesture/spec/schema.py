@@ -45,6 +45,9 @@ class ObjectSpec(_Strict):
     Attributes:
         primitive: a primitive name (sphere, box, cylinder, cone, pyramid, torus, ...).
         mesh: a mesh file (OBJ, STL, PLY, GLB), relative to the spec file.
+        keyframes: a *use* gesture instead of a shape: goal positions, one per hand (in the
+            robot config's order) per keyframe, relative to ``centre``, base frame axes [m];
+            reached in order, with no orientation goal (``hammer``: the right hand strikes).
         params: primitive parameters (shape ratios, see ``optgesture.shapes.primitives``).
         size: largest extent of the traced object [m]; default: the robot's gesture space.
         centre: object centre in the robot's base frame [m]; default: the gesture space.
@@ -58,6 +61,7 @@ class ObjectSpec(_Strict):
 
     primitive: str | None = None
     mesh: str | None = None
+    keyframes: list[list[Vec3]] | None = None
     params: dict[str, Float] = {}
     size: Positive | None = None
     centre: Vec3 | None = None
@@ -66,8 +70,10 @@ class ObjectSpec(_Strict):
 
     @model_validator(mode="after")
     def _one_source(self) -> ObjectSpec:
-        if (self.primitive is None) == (self.mesh is None):
-            raise ValueError("give exactly one of 'primitive' or 'mesh'")
+        if sum(x is not None for x in (self.primitive, self.mesh, self.keyframes)) != 1:
+            raise ValueError("give exactly one of 'primitive', 'mesh' or 'keyframes'")
+        if self.keyframes is not None and len(self.keyframes) < 2:
+            raise ValueError("'keyframes' needs at least two keyframes")
         if self.mesh is not None and self.params:
             raise ValueError("'params' apply to primitives only")
         return self

@@ -71,6 +71,28 @@ class _Piecewise:
         return out
 
 
+def reversals(X: np.ndarray, first: int, last: int) -> list[int]:
+    """Stroke knots where the joint path turns back (consecutive steps at > 90 degrees).
+
+    A smooth path through such a knot nearly stops in every joint at once, which TOPP-RA
+    cannot time ("not controllable"); the stroke is split there and each part stops at it,
+    as a hammer stops at the top and the bottom of its swing.
+    """
+    out = []
+    for k in range(first + 1, last):
+        d0, d1 = X[k] - X[k - 1], X[k + 1] - X[k]
+        if d0 @ d1 < 0:
+            out.append(k)
+    return out
+
+
+def _shares(paths, stroke_ids, v, a, rate) -> dict[int, float]:
+    """Each stroke part's share of a requested stroke duration: its share of the optimum."""
+    t = {i: retime(paths[i], v, a, rate=rate).duration for i in stroke_ids}
+    total = sum(t.values()) or 1.0
+    return {i: t[i] / total for i in stroke_ids}
+
+
 def with_phases(
     knots: np.ndarray,
     first: int,
@@ -84,7 +106,7 @@ def with_phases(
     """Preparation, stroke, retraction through ``knots``, sampled on one uniform grid.
 
     Each phase is retimed on its own, from rest to rest: the hands stop at the stroke's
-    start ("ready") and end ("relax").
+    start ("ready") and end ("relax"), and where the stroke turns back (:func:`reversals`).
 
     Args:
         knots: (K, nv) every knot: the preparation's (from the rest posture), the
@@ -105,55 +127,57 @@ def with_phases(
     """
     X = np.asarray(knots, float)
     v, a = np.asarray(velocity_limits, float), np.asarray(acceleration_limits, float)
-    paths = [X[: first + 1], X[first : last + 1], X[last:]]
-    scale = np.ones(3)
+    cuts = [first, *reversals(X, first, last), last]
+    paths = [X[: first + 1]] + [X[i : j + 1] for i, j in zip(cuts[:-1], cuts[1:], strict=True)]
+    paths.append(X[last:])
+    n = len(paths)
+    stroke_ids = range(1, n - 1)
+    shares = _shares(paths, stroke_ids, v, a, rate) if duration is not None else None
+    scale = np.ones(n)
     for _ in range(MAX_RESCALES):
         pieces = [
             retime(
                 q,
                 v * scale[i],
                 a * scale[i] ** 2,
-                duration=duration if i == 1 else None,
+                duration=None if shares is None or i not in stroke_ids else duration * shares[i],
                 rate=rate,
-                interpolation=interpolation if i == 1 else "cubic",
+                interpolation=interpolation if i in stroke_ids else "cubic",
             )
             for i, q in enumerate(paths)
         ]
-        offsets = np.cumsum([0.0, pieces[0].duration, pieces[1].duration])
-        total = float(offsets[-1] + pieces[2].duration)
+        offsets = np.cumsum([0.0] + [p.duration for p in pieces[:-1]])
+        total = float(offsets[-1] + pieces[-1].duration)
         traj = _Piecewise(pieces, offsets)
         times = _sample_times(total, rate)
         vel, acc = traj(times, 1), traj(times, 2)
         # the shared grid samples each piece at other times than its own (dense-checked) one
-        which = np.clip(np.searchsorted(offsets, times, side="right") - 1, 0, 2)
+        which = np.clip(np.searchsorted(offsets, times, side="right") - 1, 0, n - 1)
         ratio = np.maximum(np.abs(vel) / v, np.sqrt(np.abs(acc) / a)).max(axis=1)
-        worst = np.array([ratio[which == i].max(initial=0.0) for i in range(3)])
+        worst = np.array([ratio[which == i].max(initial=0.0) for i in range(n)])
         if np.all(worst <= 1.0 + 1e-9):
             break
         scale = np.where(worst > 1.0 + 1e-9, scale / (worst * (1.0 + 1e-6)), scale)
-    stroke = pieces[1]
+    strokes = [pieces[i] for i in stroke_ids]
+    knot_times = [pieces[0].knot_times] + [
+        p.knot_times[1:] + offsets[i] for i, p in enumerate(pieces) if i > 0
+    ]
+    requested = None if duration is None else float(duration)
     out = TimedPath(
         times=_frozen(times),
         positions=_frozen(traj(times, 0)),
         velocities=_frozen(vel),
         accelerations=_frozen(acc),
-        knot_times=_frozen(
-            np.concatenate(
-                [
-                    pieces[0].knot_times,
-                    stroke.knot_times[1:] + offsets[1],
-                    pieces[2].knot_times[1:] + offsets[2],
-                ]
-            )
-        ),
+        knot_times=_frozen(np.concatenate(knot_times)),
         duration=total,
-        minimal_duration=stroke.minimal_duration,
-        requested_duration=stroke.requested_duration,
-        duration_feasible=stroke.duration_feasible,
+        minimal_duration=float(sum(p.minimal_duration for p in strokes)),
+        requested_duration=requested,
+        duration_feasible=all(p.duration_feasible for p in strokes),
         limit_scale=max(p.limit_scale for p in pieces) * float(scale.min()),
         trajectory=traj,
     )
-    return out, (float(offsets[1]), float(offsets[2]))
+    stroke_end = float(offsets[-1])
+    return out, (float(offsets[1]), stroke_end)
 
 
 def schedule(

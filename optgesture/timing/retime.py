@@ -21,6 +21,7 @@ profiles, which here is the same scaling, but its bisection stops at 1e-5 s.)
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 from dataclasses import dataclass, field
@@ -145,6 +146,13 @@ def retime(
             f"unknown interpolation '{interpolation}'; valid ones are: {', '.join(INTERPOLATIONS)}"
         )
     q, vmax, amax = _validate(knots, velocity_limits, acceleration_limits, duration, rate)
+    span = np.ptp(q, axis=0)
+    moving = span > STILL * max(float(span.max()), 1.0)
+    if moving.any() and not moving.all():  # TOPP-RA fails on joints that (nearly) never move
+        part = retime(
+            q[:, moving], vmax[moving], amax[moving], duration, rate, knot_params, interpolation
+        )
+        return _widen(part, q[0], q[-1], moving)
     requested = None if duration is None else float(duration)
     params = knot_parameters(q, knot_params)
     if params is None:
@@ -270,6 +278,53 @@ def _sample(
     acc = np.asarray(traj(times, 2))
     ratio = max(float(np.max(np.abs(vel) / vmax)), float(np.max(np.abs(acc) / amax)))
     return times, vel, acc, ratio
+
+
+STILL = 1e-3  # joints moving less than this share of the largest motion are eased apart
+
+
+class _Held:
+    """A trajectory of some joints; the others ease from start to end (smoothstep)."""
+
+    def __init__(
+        self, inner: Any, q0: np.ndarray, q1: np.ndarray, moving: np.ndarray, total: float
+    ) -> None:
+        self.inner, self.q0, self.dq, self.moving = inner, q0, q1 - q0, moving
+        self.total = max(total, 1e-12)
+
+    def __call__(self, t: np.ndarray, order: int = 0) -> np.ndarray:
+        t = np.atleast_1d(np.asarray(t, float))
+        u = np.clip(t / self.total, 0.0, 1.0)[:, None]
+        T = self.total
+        if order == 0:
+            out = self.q0 + self.dq * (3 * u**2 - 2 * u**3)
+        elif order == 1:
+            out = self.dq * (6 * u * (1 - u)) / T
+        else:
+            out = self.dq * (6 - 12 * u) / T**2
+        if self.inner is None:
+            return out
+        out[:, self.moving] = np.asarray(self.inner(t, order)).reshape(len(t), -1)
+        return out
+
+
+def _widen(part: TimedPath, q0: np.ndarray, q1: np.ndarray, moving: np.ndarray) -> TimedPath:
+    """A retimed path of the moving joints; the others (moving by noise) eased along."""
+    held = _Held(part.trajectory, q0, q1, moving, part.duration)
+    t = part.times
+
+    def full(values: np.ndarray, order: int) -> np.ndarray:
+        out = held.__class__(None, q0, q1, moving, part.duration)(t, order)
+        out[:, moving] = values
+        return _frozen(out)
+
+    return dataclasses.replace(
+        part,
+        positions=full(part.positions, 0),
+        velocities=full(part.velocities, 1),
+        accelerations=full(part.accelerations, 2),
+        trajectory=held if part.trajectory is not None else None,
+    )
 
 
 def _stationary(q: np.ndarray, requested: float | None, rate: float) -> TimedPath:

@@ -72,3 +72,13 @@ objects:
     category: heart
     outline: heart.svg
     size: 0.25
+  - name: hammer
+    category: hammer
+    aliases: [mallet]
+    form: {primitive: box, params: {x: 0.12, y: 0.3, z: 1.0}}   # its shape: a handle
+    size: 0.33
+    use:                       # hammering: the left hand holds a nail, the right one strikes
+      keyframes:               # [left, right] relative to the gesture centre [m]
+        - [[0.0, 0.15, -0.08], [0.0, -0.08, 0.12]]
+        - [[0.0, 0.15, -0.08], [0.0, -0.04, -0.06]]
+      repeat: 3
