@@ -95,3 +95,19 @@ def test_unreadable_outline(tmp_path):
         files=[("o.svg", "<svg xmlns='http://www.w3.org/2000/svg'></svg>")],
     )
     assert e.key == "objects[0].outline"
+
+
+def test_dxf_outline(tmp_path):
+    """A user's outline as DXF (written here by trimesh from the bundled star)."""
+    import trimesh
+
+    star = trimesh.load(BUNDLED.parent / "star.svg")
+    (tmp_path / "star.dxf").write_bytes(trimesh.path.exchange.dxf.export_dxf(star).encode())
+    path = write_yaml(
+        tmp_path,
+        "objects:\n  - {name: dxf star, category: star, outline: star.dxf, size: 0.3}\n",
+        "cat.yaml",
+    )
+    c = build_catalog([BUNDLED, path])
+    mine, bundled = c.names["dxf star"], c.names["star"]
+    assert np.isclose(mine.complexity["outline"], bundled.complexity["outline"], atol=0.05)

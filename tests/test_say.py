@@ -127,3 +127,15 @@ def test_use_gesture_is_solved_by_the_same_optimizer(tmp_path):
     assert len(doc["spec"]["object"]["keyframes"]) == 6
     errors = [t["position_error_mm"] for t in doc["verification"]["targets"]]
     assert len(errors) == 12 and max(errors) < 1.0
+
+
+def test_context_file(tmp_path):
+    ctx = write_yaml(tmp_path, "importance: 0.0\nweights: {speech: 0.0}\nseed: 2\n", "ctx.yaml")
+    r = invoke("say", "Look at the ring", "--context", ctx, "-o", tmp_path / "o")
+    choices = json.loads((tmp_path / "o" / "choices.json").read_text())
+    assert choices["chosen"]["object"] == "hoop"  # speech weighs nothing (as in the file)
+    assert r.exit_code in (0, 1)
+    bad = write_yaml(tmp_path, "weights: {speed: 1}\n", "bad_ctx.yaml")
+    assert_bad_input(
+        invoke("say", "a ball", "--context", bad, "-o", tmp_path / "b"), "bad_ctx.yaml", "weights"
+    )

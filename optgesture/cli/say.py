@@ -22,7 +22,7 @@ from optgesture.cli import (
 )
 from optgesture.errors import LanguageError, OptGestureError, RetimingError, SolveError
 from optgesture.io.atomic import write_atomic
-from optgesture.salience.rank import FACTORS
+from optgesture.salience.rank import FACTORS, context_from_file
 
 
 @app.command()
@@ -44,6 +44,14 @@ def say(
     weight: Annotated[
         list[str] | None,
         typer.Option("--weight", help="A factor's weight, FACTOR=VALUE (repeatable)."),
+    ] = None,
+    context_file: Annotated[
+        Path | None,
+        typer.Option(
+            "--context",
+            help="Context YAML: viewers, setting, importance, "
+            "strategy, weights, seed (the options above override it).",
+        ),
     ] = None,
     verbose: Verbose = 0,
 ) -> None:
@@ -78,7 +86,20 @@ def say(
             raise _bad_input(f"--weight {item}: '{value}' is not a number") from None
         if weights[name] < 0:
             raise _bad_input(f"--weight {item}: a weight must be >= 0")
-    context = Context(viewers, setting, importance, strategy, weights, seed)
+    base = Context()
+    if context_file is not None:
+        try:
+            base = context_from_file(context_file)
+        except OptGestureError as exc:
+            raise _bad_input(exc) from None
+    context = Context(
+        viewers if viewers is not None else base.viewers,
+        setting if setting is not None else base.setting,
+        importance if importance is not None else base.importance,
+        strategy if strategy is not None else base.strategy,
+        {**base.weights, **weights},
+        seed if seed else base.seed,
+    )
     try:
         rob = load_robot(robot)
         folder = _output_dir(output)

@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Annotated, Literal
 
 import numpy as np
+from pydantic import Field
 
 from optgesture.catalog.catalog import Entry
 from optgesture.robot.model import Robot
@@ -33,6 +35,31 @@ class Context:
     strategy: str | None = None
     weights: dict[str, float] = field(default_factory=dict)
     seed: int = 0
+
+
+def context_from_file(path) -> Context:
+    """A :class:`Context` from a YAML file (keys as its attributes; errors name file and key).
+
+    Raises:
+        SpecError: unknown keys, bad values, unknown factors in ``weights``.
+
+    """
+    from optgesture.spec.load import read_yaml, validate_model
+    from optgesture.spec.schema import _Strict
+
+    class ContextFile(_Strict):
+        viewers: Annotated[int, Field(ge=1)] | None = None
+        setting: Literal["public", "one_to_one"] | None = None
+        importance: Annotated[float, Field(ge=0, le=1)] | None = None
+        strategy: Literal["form", "use"] | None = None
+        weights: dict[
+            Literal["interaction", "strategy", "speech", "kinematic"], Annotated[float, Field(ge=0)]
+        ] = {}
+        seed: Annotated[int, Field(ge=0)] = 0
+
+    data = read_yaml(path)
+    c = validate_model(ContextFile, data, str(path))
+    return Context(c.viewers, c.setting, c.importance, c.strategy, dict(c.weights), c.seed)
 
 
 @dataclass(frozen=True)
