@@ -100,11 +100,10 @@ def keyframe_points(loaded: LoadedSpec, robot: Robot) -> np.ndarray:
 def _keyframe_object(loaded: LoadedSpec, robot: Robot) -> PlacedObject:
     """A use gesture: the keyframes, and their convex hull as the object's stand-in shape."""
     P = keyframe_points(loaded, robot).reshape(-1, 3)
-    try:
-        mesh = trimesh.convex.convex_hull(P) if len(P) >= 4 else None
-    except Exception:  # noqa: BLE001 - qhull: flat or repeated points
-        mesh = None
-    if mesh is None or mesh.volume <= 1e-12:
+    centred = P - P.mean(axis=0)
+    solid = len(P) >= 4 and np.linalg.svd(centred, compute_uv=False)[-1] > 1e-6
+    mesh = trimesh.convex.convex_hull(P) if solid else None  # flat keyframes: a ball stands in
+    if mesh is None:
         mesh = trimesh.creation.icosphere(1, radius=max(np.ptp(P, axis=0).max(), 0.02) / 2)
         mesh.apply_translation(P.mean(axis=0))
     T = np.eye(4)
