@@ -8,7 +8,6 @@ spec's content are re-raised as :class:`SpecError` naming the file and the YAML 
 from __future__ import annotations
 
 import logging
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -17,35 +16,31 @@ import numpy as np
 from optgesture.degrade import classify, next_step
 from optgesture.errors import SolveError, UnreachableTargetsError
 from optgesture.goals import GoalSet
-from optgesture.legibility.cost import ImageTerm, image_term
+from optgesture.legibility.cost import image_term
 from optgesture.legibility.fidelity import keyframe_path, shape_points
 from optgesture.legibility.metrics import legibility_metrics
 from optgesture.legibility.occlusion import sight_rows
+from optgesture.legibility.stages import audience_of, orient_object, resolve_view
 from optgesture.legibility.viewers import Audience
-from optgesture.optimize.avoid import avoid_collisions
-from optgesture.optimize.sequential import plan_sequential
-from optgesture.optimize.solve import JointPath, knot_layout, optimize
+from optgesture.optimize.solve import JointPath, knot_layout
 from optgesture.prepare import (
     PlacedObject,
-    audience_of,
     effector_sides,
     make_goals,
     mirror_plane,
-    orient_object,
     place_object,
     resolve_robot,
-    resolve_view,
     sample_object,
     speech_of,
 )
+from optgesture.retries import solve_with_retries
 from optgesture.robot.model import Robot
 from optgesture.shapes import Samples
 from optgesture.spec import LoadedSpec, load_spec
-from optgesture.spec.schema import OptimizationSpec
-from optgesture.timing import TimedPath, retime
+from optgesture.timing import TimedPath
 from optgesture.timing.checks import stroke_interval, timing_checks
-from optgesture.timing.phases import Schedule, schedule, with_phases
-from optgesture.verify import Report, verify, verify_collisions
+from optgesture.timing.phases import Schedule, schedule
+from optgesture.verify import Report, verify_collisions
 
 log = logging.getLogger(__name__)
 
@@ -198,7 +193,7 @@ def _solve_once(loaded: LoadedSpec) -> Result:
             rows, worst, _ = sight_rows(robot, audience, X, stroke_knots)
             return rows, worst
 
-    path, timed, report = _solve_with_retries(loaded, robot, goals, step, image, sight)
+    path, timed, report = solve_with_retries(loaded, robot, goals, step, image, sight)
     target_times = timed.knot_times[path.knot_of_tuple]
     plan = schedule(
         timed,
@@ -230,146 +225,3 @@ def _solve_once(loaded: LoadedSpec) -> Result:
     report = Report(tuple(checks), report.targets, metrics)
     log.info("%s: %s", loaded.name, report.summary())
     return Result(loaded, robot, obj, samples, goals, path, timed, report, audience, plan)
-
-
-MAX_ATTEMPTS = 3
-
-
-def _solve_with_retries(
-    loaded: LoadedSpec,
-    robot: Robot,
-    goals: GoalSet,
-    step: np.ndarray | None,
-    image: ImageTerm | None = None,
-    sight: Callable[[np.ndarray], tuple[dict, float]] | None = None,
-) -> tuple[JointPath, TimedPath, Report]:
-    """Optimize, retime, verify; re-solve while what failed between knots can be tightened.
-
-    The optimizer constrains the knots; the path between them (a C2 cubic through the knots)
-    can swing a little further. When the dense verification finds the hands too close, or a
-    joint past its limit, between knots, the NLP is re-solved from the previous solution with
-    the matching margin widened (a parameter or a bound: the same NLP, no rebuild): the
-    separation margin doubled, the limit margin grown by twice the overshoot. The third
-    attempt also constrains the separation half-way between knots. Every attempt is recorded
-    in ``path.stats["attempts"]``.
-    """
-    opt = loaded.spec.optimization
-    phases = loaded.spec.timing.phases
-    midpoints = False
-    attempts: list[dict] = []
-    previous = None
-    for attempt in range(1, MAX_ATTEMPTS + 1):
-        avoid = opt.avoid_collisions and loaded.spec.verify.collisions != "off"
-        if opt.planner == "sequential":
-            path = plan_sequential(
-                robot, goals, opt, step, midpoints, previous, avoid, image, phases
-            )
-        else:
-            path = optimize(
-                robot,
-                goals,
-                opt,
-                step_limit=step,
-                midpoints=midpoints,
-                initial=previous,
-                image=image,
-                phases=phases,
-            )
-            if avoid or sight is not None:
-                path = avoid_collisions(
-                    robot,
-                    goals,
-                    opt,
-                    path,
-                    step_limit=step,
-                    midpoints=midpoints,
-                    image=image,
-                    phases=phases,
-                    pairs=None if avoid else np.zeros(0, int),
-                    extra=sight,
-                )
-        timed, report = _retime_and_verify(loaded, robot, goals, path, opt, image)
-        attempts.append(
-            {
-                "separation_margin": opt.separation_margin,
-                "limit_margin": opt.limit_margin,
-                "midpoints": midpoints,
-                "iterations": path.stats["iterations"],
-                "solve_time": path.stats["solve_time"],
-                "failed": [c.name for c in report.failures],
-            }
-        )
-        failed = {c.name: c for c in report.failures}
-        update: dict[str, float] = {}
-        if "effector_distance" in failed:
-            update["separation_margin"] = 2 * max(opt.separation_margin, 0.01)
-            midpoints = midpoints or attempt == MAX_ATTEMPTS - 1
-        if "position_limits" in failed:
-            overshoot = -failed["position_limits"].value
-            update["limit_margin"] = min(opt.limit_margin + 2 * overshoot + 0.01, 0.5)
-        if not update or attempt == MAX_ATTEMPTS:
-            break
-        log.info(
-            "%s: %s between knots; re-solving (attempt %d)",
-            loaded.name,
-            ", ".join(sorted(failed)),
-            attempt + 1,
-        )
-        opt = opt.model_copy(update=update)
-        previous = path.angles
-    path.stats["attempts"] = attempts
-    path.stats["total_iterations"] = sum(a["iterations"] for a in attempts)
-    path.stats["total_solve_time"] = sum(a["solve_time"] for a in attempts)
-    return path, timed, report
-
-
-def _retime_and_verify(
-    loaded: LoadedSpec,
-    robot: Robot,
-    goals: GoalSet,
-    path: JointPath,
-    opt: OptimizationSpec,
-    image: ImageTerm | None = None,
-) -> tuple[TimedPath, Report]:
-    s = loaded.spec
-    v, a = robot.velocity_limits, robot.acceleration_limits
-    if s.timing.phases:
-        kt = path.knot_of_tuple
-        timed, _ = with_phases(
-            path.angles,
-            int(kt[0]),
-            int(kt[-1]),
-            v,
-            a,
-            s.timing.duration,
-            s.timing.rate,
-            s.timing.interpolation,
-        )
-    else:
-        timed = retime(
-            path.angles,
-            v,
-            a,
-            duration=s.timing.duration,
-            rate=s.timing.rate,
-            interpolation=s.timing.interpolation,
-        )
-    dmin = s.optimization.min_effector_distance
-    dmin = robot.config.min_effector_distance if dmin is None else dmin
-    report = verify(
-        robot,
-        timed.times,
-        timed.positions,
-        timed.velocities,
-        timed.accelerations,
-        goals,
-        timed.knot_times[path.knot_of_tuple],
-        position_tol_mm=s.verify.position_mm,
-        orientation_tol_deg=s.verify.orientation_deg,
-        min_effector_distance=dmin,
-        requested_duration=None if s.timing.phases else s.timing.duration,
-        rate=s.verify.rate,
-        separation_target=dmin + opt.separation_margin,
-        image_projectors=image.goal_projectors if image is not None and image.weight else None,
-    )
-    return timed, report

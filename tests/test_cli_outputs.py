@@ -102,13 +102,13 @@ def test_export_round_trip_through_cli(traj, tmp_path):
 
 def test_retiming_failure_is_a_failed_solve(monkeypatch, tmp_path):
     """A valid problem whose retiming fails exits 1 (failed), not 2 (bad input)."""
-    import optgesture.pipeline as pipeline
+    import optgesture.retries as retries
     from optgesture.errors import RetimingError
 
     def boom(*args, **kwargs):
         raise RetimingError("TOPP-RA found no parametrization")
 
-    monkeypatch.setattr(pipeline, "retime", boom)
+    monkeypatch.setattr(retries, "retime", boom)  # box outline: phases off, the plain retime
     res = runner.invoke(
         app, ["solve", str(PROBLEMS / "pr2_box_outline.yaml"), "-o", str(tmp_path / "out")]
     )
