@@ -13,50 +13,20 @@ from __future__ import annotations
 import os
 import statistics
 import time
+from pathlib import Path
 
 from optgesture.catalog import load_catalog
 from optgesture.robot.model import load_robot
 from optgesture.salience import Context
 from optgesture.say import choose
 
-NOUNS = [
-    "ball",
-    "tennis ball",
-    "basketball",
-    "rugby ball",
-    "box",
-    "cube",
-    "shoebox",
-    "crate",
-    "pyramid",
-    "can",
-    "soda can",
-    "drum",
-    "cone",
-    "traffic cone",
-    "ring",
-    "donut",
-    "hoop",
-    "mug",
-    "cup",
-    "bottle",
-    "star",
-    "heart",
-    "orb",
-    "parcel",
-    "wheel",
-]
-FRAMES = [
-    "This is a {}.",
-    "Look at this big red {}!",
-    "Here is my old {} from the attic",
-    "These are two {}s",
-]
+UTTERANCES = Path(__file__).with_name("utterances.tsv")
 
 
 def utterances() -> list[str]:
-    out = [frame.format(n) for frame in FRAMES for n in NOUNS]
-    return out[:100]
+    """The 100 utterances (first column of utterances.tsv)."""
+    rows = UTTERANCES.read_text(encoding="utf-8").splitlines()
+    return [r.split("\t")[0] for r in rows if r and not r.startswith("#")]
 
 
 def main() -> None:

@@ -6,6 +6,8 @@ from optgesture.catalog import load_catalog
 from optgesture.errors import LanguageError
 from optgesture.language import resolve
 
+from .utils import ROOT
+
 
 @pytest.fixture(scope="module")
 def catalog():
@@ -59,47 +61,19 @@ def test_no_noun_no_gesture(catalog):
         resolve("Hello, how are you?", catalog)
 
 
-NOUNS = [
-    "ball",
-    "tennis ball",
-    "basketball",
-    "rugby ball",
-    "box",
-    "cube",
-    "shoebox",
-    "crate",
-    "pyramid",
-    "can",
-    "soda can",
-    "drum",
-    "cone",
-    "traffic cone",
-    "ring",
-    "donut",
-    "hoop",
-    "mug",
-    "cup",
-    "bottle",
-    "star",
-    "heart",
-    "orb",
-    "parcel",
-    "wheel",
-]
-FRAMES = [
-    "This is a {}.",
-    "Look at this big red {}!",
-    "Here is my old {} from the attic",
-    "These are two {}s",
+UTTERANCES = [
+    tuple(row.split("\t"))
+    for row in (ROOT / "benchmarks" / "utterances.tsv").read_text().splitlines()
+    if row and not row.startswith("#")
 ]
 
 
-@pytest.mark.parametrize("frame", FRAMES)
-def test_frames_and_nouns(catalog, frame):
+def test_benchmark_utterances(catalog):
     """The benchmark's 100 utterances: each finds its noun's category (and the named object
     when the noun names one)."""
-    for noun in NOUNS:
-        r = resolve(frame.format(noun), catalog)
-        assert r.category == catalog.words[noun], (frame, noun)
+    assert len(UTTERANCES) == 100
+    for text, noun in UTTERANCES:
+        r = resolve(text, catalog)
+        assert r.category == catalog.words[noun], text
         if noun in catalog.names:
-            assert r.named is catalog.names[noun], (frame, noun)
+            assert r.named is catalog.names[noun], text
