@@ -100,9 +100,12 @@ def test_requested_stroke_duration_in_the_pipeline():
 def test_reversals_split_the_stroke():
     """A path that turns back (a hammer's swing) stops at each turn: TOPP-RA cannot time a
     smooth path through a point where every joint reverses at once."""
+    from optgesture.timing.phases import _with_phases, reversals
+
     up, down = np.array([0.2, 0.5, 0.0]), np.array([0.2, 0.1, 0.0])
     X = np.vstack([np.zeros(3), up, down, up, down, np.zeros(3)])
-    timed, (t0, t1) = with_phases(X, 1, 4, V, A, None, 200.0)
+    assert reversals(X, 1, 4) == [2, 3]
+    timed, (t0, t1) = _with_phases(X, 1, 4, [2, 3], V, A, None, 200.0)
     for k in (2, 3):  # the turns
         assert np.allclose(timed.evaluate(timed.knot_times[k], 1), 0, atol=1e-6)
     assert np.allclose(timed.evaluate(timed.knot_times), X, atol=1e-6)

@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from optgesture.errors import RetimingError
 from optgesture.timing.retime import TimedPath, _frozen, _sample_times, retime
 from optgesture.timing.speech import Speech
 
@@ -106,7 +107,9 @@ def with_phases(
     """Preparation, stroke, retraction through ``knots``, sampled on one uniform grid.
 
     Each phase is retimed on its own, from rest to rest: the hands stop at the stroke's
-    start ("ready") and end ("relax"), and where the stroke turns back (:func:`reversals`).
+    start ("ready") and end ("relax"). A stroke that TOPP-RA cannot time in one piece (a path
+    that turns back, as a hammer's swing) is split at its turns (:func:`reversals`) and stops
+    there.
 
     Args:
         knots: (K, nv) every knot: the preparation's (from the rest posture), the
@@ -125,9 +128,31 @@ def with_phases(
         ``(start, end)`` [s].
 
     """
+    args = (velocity_limits, acceleration_limits, duration, rate, interpolation)
+    try:
+        return _with_phases(knots, first, last, [], *args)
+    except RetimingError:
+        turns = reversals(np.asarray(knots, float), first, last)
+        if not turns:
+            raise
+        return _with_phases(knots, first, last, turns, *args)
+
+
+def _with_phases(
+    knots: np.ndarray,
+    first: int,
+    last: int,
+    turns: list[int],
+    velocity_limits: np.ndarray,
+    acceleration_limits: np.ndarray,
+    duration: float | None,
+    rate: float,
+    interpolation: str = "cubic",
+) -> tuple[TimedPath, tuple[float, float]]:
+    """:func:`with_phases`, the stroke cut at the knots ``turns`` (see there for the rest)."""
     X = np.asarray(knots, float)
     v, a = np.asarray(velocity_limits, float), np.asarray(acceleration_limits, float)
-    cuts = [first, *reversals(X, first, last), last]
+    cuts = [first, *turns, last]
     paths = [X[: first + 1]] + [X[i : j + 1] for i, j in zip(cuts[:-1], cuts[1:], strict=True)]
     paths.append(X[last:])
     n = len(paths)
