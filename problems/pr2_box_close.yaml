@@ -1,7 +1,8 @@
 # A box (30 cm) held close in front of the PR2, low: tracing its bottom face brings the
 # forearms down onto the top of the base. Without collision avoidance
-# (optimization.avoid_collisions: false) the right forearm sinks 13 cm into the base (Coal, on
-# the meshes); with it the arms keep off the convex parts of the base and the torso.
+# (optimization.avoid_collisions: false) an arm passes through the base (Coal, on the meshes:
+# 447 mm deep, 13 cm for the stroke alone); with it the arms keep off the convex parts of the
+# base and the torso.
 name: pr2_box_close
 robot: pr2
 object:
