@@ -33,11 +33,6 @@ def _ratio_check(name: str, values: np.ndarray, limits: np.ndarray, names, unit:
     return Check(name, worst <= 1 + LIMIT_RTOL, worst, 1.0, detail)
 
 
-def _effector_positions(robot: Robot, Q: np.ndarray) -> np.ndarray:
-    """(T, n, 3) end-effector positions in the base frame (:meth:`Robot.effector_positions`)."""
-    return robot.effector_positions(Q)
-
-
 def verify(
     robot: Robot,
     times: np.ndarray,
@@ -137,7 +132,7 @@ def verify(
 
     spline = CubicHermiteSpline(T, Q, V, axis=0)
     dense_t = np.linspace(T[0], T[-1], max(2, int(np.ceil((T[-1] - T[0]) * rate)) + 1))
-    P = _effector_positions(robot, spline(dense_t))
+    P = robot.effector_positions(spline(dense_t))
     n = robot.n_effectors
     dmin = np.inf
     t_dmin = 0.0

@@ -53,6 +53,19 @@ def _point_jacobian(model: pin.Model, data: pin.Data, joint: int, p: np.ndarray)
     return J[:3] - _skew(p - data.oMi[joint].translation) @ J[3:]
 
 
+def witnesses(res) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Nearest points ``p1``, ``p2`` of a Coal distance result and the unit normal from 1 to 2.
+
+    Coal's normal where it has one, else ``p2 - p1``; the distance's gradient is then
+    ``n . (J_p2 - J_p1)`` for Jacobians of the two points.
+    """
+    p1, p2 = np.asarray(res.getNearestPoint1()), np.asarray(res.getNearestPoint2())
+    n = np.asarray(res.normal, float)
+    if np.linalg.norm(n) < 1e-12:
+        n = p2 - p1
+    return p1, p2, n / max(np.linalg.norm(n), 1e-12)
+
+
 def active_pairs(model: CollisionModel, groups: tuple[str, ...] = GROUPS) -> np.ndarray:
     """Indices (into the hull model's collision pairs) of the active geometry pairs in groups."""
     of = np.array([model.pairs[k][2] for k in model.active_pair], dtype=object)
@@ -117,11 +130,7 @@ def linearize(
             link_pair = (model.geometry.links[cp.first], model.geometry.links[cp.second])
             if link_pair in best and best[link_pair].distance <= d:
                 continue
-            p1, p2 = np.asarray(res.getNearestPoint1()), np.asarray(res.getNearestPoint2())
-            n = np.asarray(res.normal, float)
-            if np.linalg.norm(n) < 1e-12:
-                n = p2 - p1
-            n = n / max(np.linalg.norm(n), 1e-12)
+            p1, p2, n = witnesses(res)
             J1 = _point_jacobian(robot.model, data, int(joints[cp.first]), p1)
             J2 = _point_jacobian(robot.model, data, int(joints[cp.second]), p2)
             best[link_pair] = Linearization(s, link_pair, d, n @ (J2 - J1))

@@ -16,7 +16,7 @@ import numpy as np
 import pinocchio as pin
 
 from optgesture.collision import collision_model
-from optgesture.collision.linearize import _point_jacobian
+from optgesture.collision.linearize import _point_jacobian, witnesses
 from optgesture.legibility.viewers import Audience
 from optgesture.legibility.visibility import HAND_CLEARANCE, _hand_objects, _segment
 from optgesture.robot.model import Robot
@@ -26,8 +26,24 @@ RADIUS = 0.005  # [m] of the sight-line capsule (EPA needs a volume)
 TRUST = 0.3  # [rad] the most joint motion a row asks for per re-solve
 
 
+def _posed(robot: Robot, angles: np.ndarray):
+    """Kinematics, Jacobians and proxy placements at one configuration."""
+    hulls = collision_model(robot).geometry.hulls
+    data, gdata = robot.model.createData(), pin.GeometryData(hulls)
+    q = robot.q_from_angles(angles)
+    pin.computeJointJacobians(robot.model, data, q)
+    pin.updateFramePlacements(robot.model, data)
+    pin.updateGeometryPlacements(robot.model, data, hulls, gdata, q)
+    return data, gdata
+
+
 def clearance(
-    robot: Robot, audience: Audience, angles: np.ndarray, viewer: int, hand: int
+    robot: Robot,
+    audience: Audience,
+    angles: np.ndarray,
+    viewer: int,
+    hand: int,
+    posed: tuple | None = None,
 ) -> tuple[float, np.ndarray]:
     """How far one hand's line of sight passes from the other links, and its gradient.
 
@@ -37,6 +53,7 @@ def clearance(
         angles: (nv,) joint angles [rad].
         viewer: index of the viewer.
         hand: index of the end-effector.
+        posed: :func:`_posed` at ``angles``, when the caller has it.
 
     Returns:
         ``(distance, gradient)``: the signed distance from the line of sight to the nearest
@@ -46,12 +63,7 @@ def clearance(
     """
     model = collision_model(robot)
     hulls = model.geometry.hulls
-    gdata = pin.GeometryData(hulls)
-    data = robot.model.createData()
-    q = robot.q_from_angles(angles)
-    pin.computeJointJacobians(robot.model, data, q)
-    pin.updateFramePlacements(robot.model, data)
-    pin.updateGeometryPlacements(robot.model, data, hulls, gdata, q)
+    data, gdata = posed if posed is not None else _posed(robot, angles)
     own = _hand_objects(robot, hand)
     eye = data.oMf[robot.base_frame_id].act(audience.viewers[viewer].eye)
     f = robot.effector_frame_ids[hand]
@@ -75,11 +87,7 @@ def clearance(
     if best is None:
         return np.inf, np.zeros(robot.nv)
     dist, g, res = best
-    p1, p2 = np.asarray(res.getNearestPoint1()), np.asarray(res.getNearestPoint2())
-    normal = np.asarray(res.normal, float)
-    if np.linalg.norm(normal) < 1e-12:
-        normal = p2 - p1
-    normal = normal / max(np.linalg.norm(normal), 1e-12)
+    p1, p2, normal = witnesses(res)
     t = float(np.clip((p1 - eye) @ d / max(length**2, 1e-12), 0.0, 1.0))
     J_hand = pin.getFrameJacobian(robot.model, data, f, pin.LOCAL_WORLD_ALIGNED)[:3]
     J_link = _point_jacobian(robot.model, data, int(model.geometry.joints[g]), p2)
@@ -108,9 +116,10 @@ def sight_rows(
     rows: dict[tuple[int, int, int], tuple] = {}
     worst, hidden = np.inf, 0
     for k in np.asarray(knots, int).tolist():
+        posed = _posed(robot, angles[k])
         for i in range(len(audience.viewers)):
             for e in range(robot.n_effectors):
-                dist, grad = clearance(robot, audience, angles[k], i, e)
+                dist, grad = clearance(robot, audience, angles[k], i, e, posed)
                 worst = min(worst, dist)
                 hidden += dist < 0
                 if dist >= CLEARANCE:

@@ -8,6 +8,8 @@ culled by their bounding spheres.
 
 from __future__ import annotations
 
+import functools
+
 import coal
 import numpy as np
 import pinocchio as pin
@@ -20,6 +22,7 @@ HAND_CLEARANCE = 0.03  # [m] the segment's end near the hand that is not tested
 EYE_RADIUS = 0.05  # [m] a head: a viewer closer than this to a link is inside the robot
 
 
+@functools.lru_cache(maxsize=32)
 def _hand_objects(robot: Robot, effector: int) -> np.ndarray:
     """Geometry objects moved by the joint of an effector's frame (the hand's own links)."""
     model = robot.model
@@ -31,7 +34,9 @@ def _hand_objects(robot: Robot, effector: int) -> np.ndarray:
         while k > 0 and k != joint:
             k = model.parents[k]
         own.append(k == joint and joint > 0)
-    return np.array(own, dtype=bool)
+    out = np.array(own, dtype=bool)
+    out.setflags(write=False)  # cached: shared by every caller
+    return out
 
 
 def _world(robot: Robot, points_base: np.ndarray) -> np.ndarray:

@@ -84,6 +84,11 @@ def avoid_collisions(
     worst = np.inf
     failed = ""
     free = None if fixed is None else np.isnan(np.asarray(fixed, float)).any(axis=0)
+    held = np.zeros(len(path.angles), dtype=bool)  # knots the NLP cannot move: no rows there
+    if phases:
+        held[0] = held[-1] = True
+    if fixed is not None:
+        held |= np.isfinite(np.asarray(fixed, float)).all(axis=1)
     for _ in range(MAX_ITERATIONS + 1):
         X = path.angles
         K = len(X)
@@ -97,11 +102,6 @@ def avoid_collisions(
         if met or iterations == MAX_ITERATIONS:
             break
         rows.update({("extra", *key): row for key, row in more.items()})
-        held = np.zeros(K, dtype=bool)  # knots the NLP cannot move: no rows there
-        if phases:
-            held[0] = held[-1] = True
-        if fixed is not None:
-            held |= np.isfinite(np.asarray(fixed, float)).all(axis=1)
         for lin in lins:
             s = lin.sample
             if (s < K and held[s]) or (s >= K and held[s - K] and held[s - K + 1]):

@@ -310,11 +310,10 @@ class _Held:
 
 def _widen(part: TimedPath, q0: np.ndarray, q1: np.ndarray, moving: np.ndarray) -> TimedPath:
     """A retimed path of the moving joints; the others (moving by noise) eased along."""
-    held = _Held(part.trajectory, q0, q1, moving, part.duration)
-    t = part.times
+    eased = _Held(None, q0, q1, moving, part.duration)
 
     def full(values: np.ndarray, order: int) -> np.ndarray:
-        out = held.__class__(None, q0, q1, moving, part.duration)(t, order)
+        out = eased(part.times, order)
         out[:, moving] = values
         return _frozen(out)
 
@@ -323,7 +322,7 @@ def _widen(part: TimedPath, q0: np.ndarray, q1: np.ndarray, moving: np.ndarray) 
         positions=full(part.positions, 0),
         velocities=full(part.velocities, 1),
         accelerations=full(part.accelerations, 2),
-        trajectory=held if part.trajectory is not None else None,
+        trajectory=_Held(part.trajectory, q0, q1, moving, part.duration),
     )
 
 
