@@ -108,3 +108,19 @@ class VerificationError(OptGestureError):
 
 class TrajectoryFormatError(OptGestureError):
     """A trajectory file is not of the documented format or version, or is truncated."""
+
+
+class SweepError(SpecError):
+    """A batch's input is unusable (the file and the key named).
+
+    An empty glob, a sweep that expands to nothing or past the limit, a sweep file with a
+    malformed ``sweep`` block.
+    """
+
+
+class SchedulerError(OptGestureError):
+    """The Dask scheduler cannot be reached, or the cluster cannot be started."""
+
+
+class MissingExtraError(OptGestureError):
+    """An optional dependency is not installed; the message names the install command."""

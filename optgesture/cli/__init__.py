@@ -43,9 +43,9 @@ EXIT_BAD_INPUT = 2
 
 def _setup_logging(verbose: int) -> None:
     level = logging.WARNING if verbose == 0 else logging.INFO if verbose == 1 else logging.DEBUG
-    logging.basicConfig(
-        level=level, format="%(message)s", handlers=[RichHandler(console=err, show_path=False)]
-    )
+    handler = RichHandler(console=err, show_path=False)
+    handler.setLevel(level)  # also for records of libraries that set their loggers' levels
+    logging.basicConfig(level=level, format="%(message)s", handlers=[handler])
 
 
 def _bad_input(exc: Exception) -> typer.Exit:
@@ -275,5 +275,7 @@ if __name__ == "__main__":
 
 
 # the output commands register themselves on ``app``
+from optgesture.cli import batch as _batch  # noqa: E402, F401
 from optgesture.cli import outputs as _outputs  # noqa: E402, F401
 from optgesture.cli import say as _say  # noqa: E402, F401
+from optgesture.cli import tune as _tune  # noqa: E402, F401

@@ -187,10 +187,14 @@ def _audience(result: Result) -> dict[str, Any]:
     }
 
 
+def to_dict_text(result: Result) -> str:
+    """The trajectory document of a result, as the text of a trajectory file."""
+    return json.dumps(to_dict(result), indent=1, allow_nan=False) + "\n"
+
+
 def write_trajectory(result: Result, path: str | Path) -> Path:
     """Write a result's trajectory file atomically (temp file in the same folder, rename)."""
-    text = json.dumps(to_dict(result), indent=1, allow_nan=False)
-    return write_atomic(path, text + "\n")
+    return write_atomic(path, to_dict_text(result))
 
 
 def read_trajectory(path: str | Path) -> dict[str, Any]:

@@ -1,0 +1,230 @@
+"""Where a batch's jobs run: in this process, on a local process pool, or on a Dask cluster.
+
+Every backend has one method, :meth:`Backend.run`, which yields ``(job, outcome)`` as jobs
+finish, in any order, keeping at most ``2 x workers`` jobs in flight (so thousands of
+problems do not all sit in memory, and a broken pool costs few re-runs). Workers keep their
+built solvers between jobs (:func:`optgesture.optimize.problem.get_transcription`), so a
+worker builds each NLP structure once.
+"""
+
+from __future__ import annotations
+
+import logging
+import multiprocessing
+import os
+from abc import ABC, abstractmethod
+from collections.abc import Iterable, Iterator
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from concurrent.futures.process import BrokenProcessPool
+
+from optgesture.batch.sweep import Job
+from optgesture.batch.worker import Outcome, run_job
+from optgesture.errors import MissingExtraError, SchedulerError
+
+log = logging.getLogger(__name__)
+
+# one thread per worker: the workers are the parallelism
+THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+DASK_INSTALL = 'pip install "optgesture[batch]"  (or: pip install "dask[distributed]")'
+
+
+def _crashed(job: Job, why: str) -> Outcome:
+    row = {"name": job.name, "digest": job.digest, "source": job.source}
+    return Outcome({**row, "status": "error", "message": why})
+
+
+class Backend(ABC):
+    """Runs jobs; ``workers`` is how many run at once."""
+
+    name: str = "backend"
+    workers: int = 1
+
+    @abstractmethod
+    def run(self, jobs: Iterable[Job]) -> Iterator[tuple[Job, Outcome]]:
+        """Yield each job with its outcome as it finishes."""
+
+    def close(self) -> None:  # noqa: B027 - optional hook
+        """Release the workers."""
+
+    def __enter__(self) -> Backend:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+
+class InProcess(Backend):
+    """Jobs one after the other in this process (``--jobs 1``)."""
+
+    name = "in-process"
+
+    def run(self, jobs: Iterable[Job]) -> Iterator[tuple[Job, Outcome]]:
+        """Yield each job with its outcome, in order."""
+        for job in jobs:
+            yield job, run_job(job)
+
+
+class LocalPool(Backend):
+    """A pool of worker processes on this machine (started by ``spawn``).
+
+    A worker that dies (a crash in native code) breaks the pool: the jobs in flight are run
+    again once on a new pool, and a job in flight at two breaks is recorded as an ``error``.
+    """
+
+    name = "local pool"
+
+    def __init__(self, workers: int) -> None:
+        self.workers = max(1, int(workers))
+        self._pool: ProcessPoolExecutor | None = None
+
+    def _new_pool(self) -> ProcessPoolExecutor:
+        for var in THREAD_VARS:
+            os.environ.setdefault(var, "1")
+        ctx = multiprocessing.get_context("spawn")
+        return ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
+
+    def run(self, jobs: Iterable[Job]) -> Iterator[tuple[Job, Outcome]]:
+        """Yield each job with its outcome as it finishes."""
+        queue = list(jobs)[::-1]
+        suspects: set[str] = set()
+        self._pool = self._new_pool()
+        try:
+            yield from self._drain(queue, suspects)
+        finally:
+            self.close()
+
+    def _drain(self, queue: list[Job], suspects: set[str]) -> Iterator[tuple[Job, Outcome]]:
+        assert self._pool is not None
+        flight: dict[Future, Job] = {}
+        while queue or flight:
+            while queue and len(flight) < 2 * self.workers:
+                job = queue.pop()
+                flight[self._pool.submit(run_job, job)] = job
+            done, _ = wait(flight, return_when=FIRST_COMPLETED)
+            broken = []
+            for fut in done:
+                job = flight.pop(fut)
+                try:
+                    yield job, fut.result()
+                except BrokenProcessPool:
+                    broken.append(job)
+            if broken:
+                broken += list(flight.values())
+                flight.clear()
+                self._pool.shutdown(wait=False, cancel_futures=True)
+                self._pool = self._new_pool()
+                for job in broken:
+                    if job.name in suspects:
+                        yield job, _crashed(job, "the worker process died while solving it")
+                    else:
+                        suspects.add(job.name)
+                        queue.append(job)
+                log.warning("a worker process died; %d jobs run again", len(broken))
+
+    def close(self) -> None:
+        """Shut the pool down (pending jobs are cancelled)."""
+        if self._pool is not None:
+            self._pool.shutdown(wait=True, cancel_futures=True)
+            self._pool = None
+
+
+class DaskBackend(Backend):
+    """A Dask distributed cluster: a scheduler's address, or a LocalCluster started here.
+
+    The workers return each outcome to this process, which writes the files: the cluster
+    needs no shared disk for the outputs (the spec's own files, meshes and robot configs,
+    must be at the same paths on the workers).
+    """
+
+    def __init__(
+        self, scheduler: str | None = None, workers: int = 1, timeout: float = 10.0
+    ) -> None:
+        try:
+            from distributed import Client, LocalCluster
+        except ImportError:
+            raise MissingExtraError(
+                f"Dask is not installed; install it with: {DASK_INSTALL}"
+            ) from None
+        self._cluster = None
+        try:
+            if scheduler is None:
+                self._cluster = LocalCluster(
+                    n_workers=max(1, int(workers)),
+                    threads_per_worker=1,
+                    processes=True,
+                    dashboard_address=None,
+                    scheduler_kwargs={"dashboard": False},
+                    silence_logs=logging.ERROR,
+                )
+                self._client = Client(self._cluster, timeout=timeout)
+                self.name = f"Dask LocalCluster ({workers} workers)"
+            else:
+                self._client = Client(scheduler, timeout=timeout)
+                self.name = f"Dask scheduler {scheduler}"
+        except (OSError, TimeoutError) as exc:
+            self.close()
+            where = scheduler or "a LocalCluster"
+            first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+            raise SchedulerError(f"cannot reach the Dask scheduler at {where}: {first}") from None
+        info = self._client.scheduler_info()
+        self.workers = max(1, len(info.get("workers", {})))
+
+    def run(self, jobs: Iterable[Job]) -> Iterator[tuple[Job, Outcome]]:
+        """Yield each job with its outcome as it finishes."""
+        from distributed import as_completed
+
+        queue = list(jobs)[::-1]
+        flight = {}
+        pending = as_completed()
+
+        def submit() -> None:
+            job = queue.pop()
+            fut = self._client.submit(run_job, job, key=f"og-{job.name}-{job.digest}", pure=False)
+            flight[fut.key] = job
+            pending.add(fut)
+
+        while queue and len(flight) < 2 * self.workers:
+            submit()
+        for fut in pending:
+            job = flight.pop(fut.key)
+            try:
+                outcome = fut.result()
+            except Exception as exc:  # KilledWorker, a lost connection
+                first = str(exc).splitlines()[0] if str(exc) else ""
+                outcome = _crashed(job, f"the Dask task failed: {type(exc).__name__} {first}")
+            fut.release()
+            yield job, outcome
+            if queue:
+                submit()
+
+    def close(self) -> None:
+        """Close the client, and the LocalCluster if this backend started one."""
+        client = getattr(self, "_client", None)
+        if client is not None:
+            client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+            self._cluster = None
+
+
+def make_backend(
+    jobs: int, scheduler: str | None = None, cluster: str | None = None, timeout: float = 10.0
+) -> Backend:
+    """The backend the command line asks for.
+
+    Args:
+        jobs: workers of the local pool or of the LocalCluster.
+        scheduler: a Dask scheduler's address (``tcp://host:8786``), or None.
+        cluster: ``local`` for a Dask LocalCluster, or None.
+        timeout: how long to try to reach a scheduler [s].
+
+    """
+    if scheduler and cluster:
+        raise SchedulerError("give --scheduler or --cluster, not both")
+    if cluster is not None:
+        if cluster != "local":
+            raise SchedulerError(f"unknown cluster '{cluster}'; valid clusters are: local")
+        return DaskBackend(None, jobs, timeout)
+    if scheduler is not None:
+        return DaskBackend(scheduler, jobs, timeout)
+    return InProcess() if jobs <= 1 else LocalPool(jobs)

@@ -1,0 +1,88 @@
+"""The batch index: one CSV row of metrics per problem.
+
+Columns: ``name``, ``status`` (verified, unverified, failed, invalid, error), ``message``,
+then the solve's figures (robot, object, iterations, times [s], durations [s], errors [mm],
+[deg], legibility, dimensionless jerk...) in a fixed order, then any other metric sorted by
+name. A problem that did not solve leaves its metric cells empty. Floats are written with
+Python's shortest round-trip ``repr``; ``pandas.read_csv`` reads the file as is.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+from pathlib import Path
+from typing import Any
+
+from optgesture.io.atomic import write_atomic
+
+FIRST = (
+    "name",
+    "status",
+    "message",
+    "robot",
+    "object",
+    "object_size_m",
+    "n_targets",
+    "iterations",
+    "solves",
+    "solve_time_s",
+    "build_time_s",
+    "wall_time_s",
+    "duration_s",
+    "minimal_duration_s",
+    "requested_duration_s",
+    "duration_feasible",
+    "position_error_max_mm",
+    "position_error_mean_mm",
+    "orientation_error_max_deg",
+    "orientation_error_mean_deg",
+    "fidelity",
+    "dimensionless_jerk",
+    "min_effector_distance_m",
+    "peak_velocity_ratio",
+    "peak_acceleration_ratio",
+    "degraded",
+    "failed_checks",
+)
+LEFT_OUT = ("traceback",)  # kept in row.json only
+LAST = ("trajectory", "source", "digest")
+
+
+def columns(rows: list[dict[str, Any]]) -> list[str]:
+    """The index's columns for these rows."""
+    keys = {k for r in rows for k in r if k not in LEFT_OUT}
+    rest = sorted(keys - set(FIRST) - set(LAST))
+    return [*FIRST, *rest, *LAST]
+
+
+def _cell(v: Any) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, float):
+        return repr(v)
+    return str(v)
+
+
+def index_text(rows: list[dict[str, Any]]) -> str:
+    """The CSV text of an index."""
+    cols = columns(rows)
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(cols)
+    for r in rows:
+        w.writerow([_cell(r.get(c)) for c in cols])
+    return buf.getvalue()
+
+
+def write_index(path: Path, rows: list[dict[str, Any]]) -> Path:
+    """Write the index atomically."""
+    return write_atomic(path, index_text(rows))
+
+
+def read_index(path: Path) -> list[dict[str, str]]:
+    """Read an index back (cells as text)."""
+    with open(path, newline="", encoding="utf-8") as fh:
+        return list(csv.DictReader(fh))

@@ -1,0 +1,167 @@
+"""Running a batch: skip what is finished, run the rest, write every output atomically.
+
+Output folder layout::
+
+    DIR/index.csv               one row per problem, in the batch's order (rebuilt each run)
+    DIR/<name>/trajectory.json  (or trajectory.unverified.json) the problem's trajectory
+    DIR/<name>/row.json         its index row: written last, it marks the problem finished
+
+Every file is written to a temporary file and renamed, and ``row.json`` only after the
+trajectory: a batch killed at any moment leaves finished problems complete and nothing
+half-written. Running the same batch again skips the problems whose ``row.json`` holds the
+same spec digest (``retry_failed`` also re-runs those that did not verify); a problem whose
+spec changed is solved again.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import logging
+import os
+import time
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from optgesture.batch.backends import Backend
+from optgesture.batch.index import write_index
+from optgesture.batch.sweep import Job
+from optgesture.batch.worker import UNVERIFIED_FILE, VERIFIED_FILE, Outcome
+from optgesture.errors import OptGestureError
+from optgesture.io.atomic import write_atomic
+
+log = logging.getLogger(__name__)
+
+ROW_FILE = "row.json"
+INDEX_FILE = "index.csv"
+
+
+@dataclass
+class Summary:
+    """What a batch did.
+
+    Attributes:
+        rows: every problem's row, in the batch's order (finished earlier or now).
+        ran: names of the problems solved in this run.
+        skipped: names of the problems already finished.
+        index: the index file.
+        wall_time: time this run took [s].
+
+    """
+
+    rows: list[dict[str, Any]]
+    ran: list[str] = field(default_factory=list)
+    skipped: list[str] = field(default_factory=list)
+    index: Path | None = None
+    wall_time: float = 0.0
+
+    @property
+    def counts(self) -> Counter:
+        """Problems by status."""
+        return Counter(r.get("status", "missing") for r in self.rows)
+
+    @property
+    def failures(self) -> list[dict[str, Any]]:
+        """The rows of the problems that did not verify."""
+        return [r for r in self.rows if r.get("status") != "verified"]
+
+
+def check_writable(folder: Path) -> None:
+    """Create the output folder and check that files can be written in it.
+
+    Raises:
+        OptGestureError: the folder cannot be created or written (one line, path named).
+
+    """
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        probe = write_atomic(folder / ".optgesture-write-test", "")
+        probe.unlink()
+    except OSError as exc:
+        raise OptGestureError(
+            f"{folder}: output folder is not writable ({exc.strerror or exc})"
+        ) from None
+
+
+def finished_row(folder: Path, job: Job, retry_failed: bool = False) -> dict[str, Any] | None:
+    """The row of a job finished in an earlier run, or None if it must run."""
+    path = folder / job.name / ROW_FILE
+    try:
+        row = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not isinstance(row, dict) or row.get("digest") != job.digest:
+        return None  # another spec under this name: stale
+    if retry_failed and row.get("status") != "verified":
+        return None
+    traj = row.get("trajectory")
+    if traj and not (folder / job.name / str(traj)).is_file():
+        return None
+    return row
+
+
+def write_outcome(folder: Path, outcome: Outcome) -> None:
+    """Write a job's files, then its row (atomically, in that order)."""
+    target = folder / outcome.row["name"]
+    target.mkdir(parents=True, exist_ok=True)
+    for name, text in outcome.files.items():
+        write_atomic(target / name, text)
+    for stale in (VERIFIED_FILE, UNVERIFIED_FILE):  # from an earlier run of another spec
+        if stale not in outcome.files:
+            with contextlib.suppress(FileNotFoundError):
+                os.unlink(target / stale)
+    row = {k: v for k, v in outcome.row.items()}
+    write_atomic(target / ROW_FILE, json.dumps(row, indent=1, default=str) + "\n")
+
+
+def run_batch(
+    jobs: list[Job],
+    folder: Path,
+    backend: Backend,
+    retry_failed: bool = False,
+    on_start: Callable[[int, int], None] | None = None,
+    on_outcome: Callable[[Job, Outcome], None] | None = None,
+) -> Summary:
+    """Run a batch into a folder.
+
+    Args:
+        jobs: the problems, in the batch's order.
+        folder: the output folder (created).
+        backend: where the jobs run.
+        retry_failed: also run again the problems that finished without verifying.
+        on_start: called with (problems to run, problems skipped) before the first runs.
+        on_outcome: called as each problem finishes (progress bars).
+
+    Returns:
+        The summary; the index is written even when the run is interrupted.
+
+    """
+    t0 = time.perf_counter()
+    check_writable(folder)
+    rows: dict[str, dict[str, Any]] = {}
+    todo: list[Job] = []
+    for job in jobs:
+        row = finished_row(folder, job, retry_failed)
+        if row is None:
+            todo.append(job)
+        else:
+            rows[job.name] = row
+    summary = Summary([], skipped=list(rows))
+    if on_start is not None:
+        on_start(len(todo), len(rows))
+    log.info("%d problems to run, %d finished earlier", len(todo), len(rows))
+    try:
+        for job, outcome in backend.run(todo):
+            write_outcome(folder, outcome)
+            rows[job.name] = outcome.row
+            summary.ran.append(job.name)
+            if on_outcome is not None:
+                on_outcome(job, outcome)
+    finally:
+        summary.rows = [rows[j.name] for j in jobs if j.name in rows]
+        summary.index = write_index(folder / INDEX_FILE, summary.rows)
+        summary.wall_time = time.perf_counter() - t0
+    return summary

@@ -1,0 +1,96 @@
+"""What a worker does with one job: solve it, and return its row and its files' text.
+
+The worker writes nothing: the process that runs the batch writes every file (atomically),
+so a batch behaves the same on a local pool and on a Dask cluster without a shared disk, and
+one writer means no two processes race for a file. A worker never raises: every failure is
+a row with a status and a one-line message.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+import traceback
+from dataclasses import dataclass, field
+from typing import Any
+
+from optgesture.batch.sweep import Job
+from optgesture.errors import OptGestureError, RetimingError, SolveError
+from optgesture.timing.smoothness import dimensionless_jerk
+
+log = logging.getLogger(__name__)
+
+STATUSES = ("verified", "unverified", "failed", "invalid", "error")
+VERIFIED_FILE = "trajectory.json"
+UNVERIFIED_FILE = "trajectory.unverified.json"
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """A finished job.
+
+    Attributes:
+        row: one row of the index: name, status, message, digest and the metrics.
+        files: file name -> text, to be written into the job's folder.
+
+    """
+
+    row: dict[str, Any]
+    files: dict[str, str] = field(default_factory=dict)
+
+
+def result_row(result: Any) -> dict[str, Any]:
+    """The index columns of a solved result (metrics flattened to numbers and strings)."""
+    st, tm = result.path.stats, result.timed
+    row: dict[str, Any] = {
+        "robot": result.robot.name,
+        "object": result.obj.source,
+        "object_size_m": result.obj.size,
+        "n_targets": int(result.goals.n_tuples * result.goals.n_effectors),
+        "iterations": st.get("total_iterations", st.get("iterations")),
+        "solves": len(st.get("attempts", [])) or 1,
+        "solve_time_s": st.get("total_solve_time", st.get("solve_time")),
+        "build_time_s": st.get("build_time"),
+        "duration_s": tm.duration,
+        "minimal_duration_s": tm.minimal_duration,
+        "requested_duration_s": tm.requested_duration,
+        "duration_feasible": tm.duration_feasible,
+        "dimensionless_jerk": dimensionless_jerk(tm.times, tm.positions),
+        "degraded": len(result.degradation),
+        "failed_checks": " ".join(c.name for c in result.report.failures),
+    }
+    for k, v in sorted(result.report.metrics.items()):
+        if isinstance(v, bool | int | float | str) and k not in row:
+            row[k] = v
+    return row
+
+
+def run_job(job: Job) -> Outcome:
+    """Solve one job (in a worker). Never raises."""
+    from optgesture.io.trajectory import to_dict_text
+    from optgesture.pipeline import solve
+
+    t0 = time.perf_counter()
+    row: dict[str, Any] = {"name": job.name, "digest": job.digest, "source": job.source}
+    files: dict[str, str] = {}
+    try:
+        result = solve(job.loaded())
+    except (SolveError, RetimingError) as exc:
+        row.update(status="failed", message=str(exc).splitlines()[0])
+    except OptGestureError as exc:
+        row.update(status="invalid", message=str(exc).splitlines()[0])
+    except Exception as exc:  # isolate the batch from any bug in one problem
+        row.update(
+            status="error",
+            message=f"{type(exc).__name__}: {exc}".splitlines()[0],
+            traceback=traceback.format_exc(limit=20),
+        )
+    else:
+        status = "verified" if result.verified else "unverified"
+        name = VERIFIED_FILE if result.verified else UNVERIFIED_FILE
+        row.update(status=status, message="" if result.verified else result.report.summary())
+        row.update(result_row(result))
+        row["trajectory"] = name
+        files[name] = to_dict_text(result)
+    row["wall_time_s"] = time.perf_counter() - t0
+    return Outcome(row, files)

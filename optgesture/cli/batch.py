@@ -1,0 +1,142 @@
+"""``optgesture batch``: many problems, on a local pool or a Dask cluster, resumable."""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.markup import escape
+from rich.progress import (
+    BarColumn,
+    MofNCompleteColumn,
+    Progress,
+    TextColumn,
+    TimeElapsedColumn,
+    TimeRemainingColumn,
+)
+from rich.table import Table
+
+from optgesture.cli import EXIT_FAILED, Verbose, _bad_input, _setup_logging, app, err, out
+from optgesture.errors import OptGestureError
+
+Jobs = Annotated[
+    int | None,
+    typer.Option("--jobs", "-j", help="Worker processes (default: one per core).", min=1),
+]
+
+
+def _default_jobs() -> int:
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
+
+
+@app.command()
+def batch(
+    specs: Annotated[
+        list[str], typer.Argument(help="Spec or sweep files, folders or glob patterns.")
+    ],
+    output: Annotated[Path, typer.Option("--output", "-o", help="Output folder.")] = Path("out"),
+    jobs: Jobs = None,
+    scheduler: Annotated[
+        str | None, typer.Option("--scheduler", help="Dask scheduler (tcp://HOST:8786).")
+    ] = None,
+    cluster: Annotated[
+        str | None, typer.Option("--cluster", help="'local': start a Dask LocalCluster.")
+    ] = None,
+    max_problems: Annotated[
+        int, typer.Option("--max-problems", help="Refuse batches larger than this.", min=1)
+    ] = 10_000,
+    dry_run: Annotated[bool, typer.Option("--dry-run", help="List the problems and exit.")] = False,
+    retry_failed: Annotated[
+        bool, typer.Option("--retry-failed", help="Run again the problems that did not verify.")
+    ] = False,
+    timeout: Annotated[
+        float, typer.Option("--connect-timeout", help="Seconds to reach the scheduler.")
+    ] = 10.0,
+    verbose: Verbose = 0,
+) -> None:
+    """Solve many problems; write OUTPUT/<name>/trajectory.json and OUTPUT/index.csv.
+
+    Finished problems are skipped when the batch runs again; a failing problem never stops
+    the batch. Exit 0 when every problem verified, 1 when some did not, 2 on bad input.
+    """
+    from optgesture.batch import collect, make_backend, run_batch
+    from optgesture.batch.runner import check_writable, finished_row
+
+    _setup_logging(verbose)
+    try:
+        todo = collect(specs, max_problems)
+    except OptGestureError as exc:
+        raise _bad_input(exc) from None
+    if dry_run:
+        for job in todo:
+            done = finished_row(output, job, retry_failed) is not None
+            mark = " (finished)" if done else ""
+            where = job.source.split(" [")[0]
+            out.print(
+                f"{escape(job.name)}{mark}  [dim]({escape(where)})[/]",
+                highlight=False,
+                soft_wrap=True,
+            )
+        out.print(f"{len(todo)} problems")
+        return
+    n = jobs or _default_jobs()
+    try:
+        check_writable(output)
+        backend = make_backend(n, scheduler, cluster, timeout)
+    except OptGestureError as exc:
+        raise _bad_input(exc) from None
+    progress = Progress(
+        TextColumn("[bold]{task.description}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("[red]{task.fields[failed]} not verified"),
+        TimeElapsedColumn(),
+        TextColumn("ETA"),
+        TimeRemainingColumn(),
+        console=err,
+        transient=False,
+    )
+    task = progress.add_task("batch", total=None, failed=0)
+    failed = 0
+
+    def on_start(to_run: int, skipped: int) -> None:
+        progress.update(task, total=to_run, description=f"{backend.name}")
+        if skipped:
+            err.print(f"{skipped} problems finished earlier: skipped")
+
+    def on_outcome(job, outcome) -> None:  # noqa: ANN001
+        nonlocal failed
+        failed += outcome.row.get("status") != "verified"
+        progress.update(task, advance=1, failed=failed)
+
+    try:
+        with backend, progress:
+            summary = run_batch(todo, output, backend, retry_failed, on_start, on_outcome)
+    except KeyboardInterrupt:
+        err.print("interrupted: finished problems are kept; run the batch again to go on")
+        raise typer.Exit(130) from None
+    except OptGestureError as exc:
+        raise _bad_input(exc) from None
+    _print_summary(summary)
+    if summary.failures:
+        raise typer.Exit(EXIT_FAILED)
+
+
+def _print_summary(summary) -> None:  # noqa: ANN001 - Summary, imported lazily
+    counts = summary.counts
+    line = ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
+    out.print(
+        f"{len(summary.rows)} problems: {line}; ran {len(summary.ran)} in "
+        f"{summary.wall_time:.1f} s, skipped {len(summary.skipped)}"
+    )
+    if summary.failures:
+        table = Table(title="not verified", show_header=True)
+        table.add_column("problem")
+        table.add_column("status")
+        table.add_column("why")
+        for r in summary.failures:
+            table.add_row(escape(r["name"]), r.get("status", ""), escape(r.get("message", "")))
+        out.print(table)
+    out.print(f"wrote {escape(str(summary.index))}")

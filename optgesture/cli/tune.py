@@ -1,0 +1,96 @@
+"""``optgesture tune``: Optuna over a spec's cost weights, resumable from its storage."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.markup import escape
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+from rich.table import Table
+
+from optgesture.cli import Verbose, _bad_input, _setup_logging, app, err, out
+from optgesture.errors import OptGestureError
+from optgesture.io.atomic import write_atomic
+
+
+@app.command()
+def tune(
+    spec: Annotated[Path, typer.Argument(help="Gesture problem (YAML).")],
+    trials: Annotated[
+        int, typer.Option("--trials", "-n", help="Trials the study should hold.", min=1)
+    ] = 30,
+    storage: Annotated[
+        str | None,
+        typer.Option("--storage", help="Optuna storage (sqlite:///tune.db); resumes a study."),
+    ] = None,
+    study: Annotated[
+        str | None, typer.Option("--study", help="Study name (default: the spec's).")
+    ] = None,
+    priority: Annotated[
+        list[str] | None,
+        typer.Option("--priority", help="TERM=VALUE: tracking, legibility, smoothness, duration."),
+    ] = None,
+    param: Annotated[
+        list[str] | None,
+        typer.Option("--param", help="NAME=LOW:HIGH or NAME=off (orientation, velocity, ...)."),
+    ] = None,
+    seed: Annotated[int, typer.Option(help="Seed of the sampler.")] = 0,
+    output: Annotated[
+        Path | None, typer.Option("--output", "-o", help="YAML snippet of the best weights.")
+    ] = None,
+    plot: Annotated[Path | None, typer.Option("--plot", help="PNG of the study's history.")] = None,
+    verbose: Verbose = 0,
+) -> None:
+    """Tune the cost weights of SPEC; write the best ones as a YAML snippet."""
+    from optgesture.tune import parse_priorities, plot_study
+    from optgesture.tune import tune as run_tune
+
+    _setup_logging(verbose)
+    target = output or Path(f"{spec.stem}.tuned.yaml")
+    try:
+        prios = parse_priorities(priority)
+        if not target.parent.is_dir():
+            raise OptGestureError(f"{target}: its folder does not exist")
+        with Progress(
+            TextColumn("[bold]tuning"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn("best {task.fields[best]}"),
+            TimeRemainingColumn(),
+            console=err,
+        ) as progress:
+            task = progress.add_task("tune", total=trials, best="-")
+
+            best = [float("inf")]
+
+            def on_trial(trial) -> None:  # noqa: ANN001 - optuna's FrozenTrial
+                if trial.value is not None:
+                    best[0] = min(best[0], trial.value)
+                shown = f"{best[0]:.4f}" if best[0] < float("inf") else "-"
+                progress.update(task, completed=trial.number + 1, best=shown)
+
+            result = run_tune(spec, trials, storage, study, prios, param, seed, on_trial)
+    except OptGestureError as exc:
+        raise _bad_input(exc) from None
+    table = Table(title=f"study {result.study_name}", show_header=True)
+    table.add_column("term")
+    table.add_column("spec's weights")
+    table.add_column("best")
+    for t, ref in result.reference.items():
+        table.add_row(t, f"{ref:.4g}", f"{result.best_terms.get(t, float('nan')):.4g}")
+    out.print(table)
+    out.print(
+        f"best: trial {result.best_number}, objective {result.best_value:.4f} "
+        f"({result.trials} trials, {result.pruned} pruned: unverified or degraded)"
+    )
+    try:
+        write_atomic(target, result.snippet)
+        if plot is not None:
+            plot_study(result.study, plot)
+            out.print(f"wrote {escape(str(plot))}")
+    except OSError as exc:
+        raise _bad_input(f"{target}: cannot write ({exc.strerror})") from None
+    out.print(escape(result.snippet), highlight=False)
+    out.print(f"wrote {escape(str(target))}")

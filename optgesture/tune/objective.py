@@ -1,0 +1,84 @@
+"""What a tuning trial scores: verified metrics, weighed by the user's priorities.
+
+Four terms, each a figure of the verified trajectory (smaller is better):
+
+- ``tracking``: mean position error of the goals [mm];
+- ``legibility``: the viewers' image-plane fidelity (symmetric Chamfer distance over the
+  projected size [-], :mod:`optgesture.legibility.fidelity`);
+- ``smoothness``: the dimensionless squared jerk of the trajectory [-]
+  (:func:`optgesture.timing.smoothness.dimensionless_jerk`);
+- ``duration``: how far the stroke misses its requested duration, or overruns its budget,
+  as a fraction of it [-] (0 when it fits).
+
+The terms have different units, so each is divided by its value on a reference trial (the
+first verified one: the spec's own weights, which a study runs first) and the objective is
+the priority-weighted mean of the ratios: 1.0 scores like the spec's weights, 0.8 is 20%
+better on what the user asked for. Each ratio is ``(term + floor) / (reference + floor)``:
+the floors (0.1 mm, 0.001, 1, 1%) keep a term that is zero on the reference (a duration that
+fits exactly) from dividing by zero, and mark the differences too small to matter.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from optgesture.errors import OptGestureError
+from optgesture.timing.smoothness import dimensionless_jerk
+
+TERMS = ("tracking", "legibility", "smoothness", "duration")
+FLOORS = {"tracking": 0.1, "legibility": 1e-3, "smoothness": 1.0, "duration": 0.01}
+
+
+def terms_of(result: Any) -> dict[str, float]:
+    """The four terms of a solved result (see the module's docstring)."""
+    m = result.report.metrics
+    timing = result.loaded.spec.timing
+    plan = result.schedule
+    stroke = plan.phases["stroke"] if plan is not None else result.timed.duration
+    if timing.duration is not None:
+        fit = abs(stroke - timing.duration) / timing.duration
+    elif plan is not None and plan.budget:
+        fit = max(0.0, stroke - plan.budget) / plan.budget
+    else:
+        fit = 0.0
+    return {
+        "tracking": float(m["position_error_mean_mm"]),
+        "legibility": float(m.get("fidelity", 0.0)),
+        "smoothness": dimensionless_jerk(result.timed.times, result.timed.positions),
+        "duration": float(fit),
+    }
+
+
+def parse_priorities(items: list[str] | None) -> dict[str, float]:
+    """``["tracking=2", "smoothness=0.5"]`` -> every term's priority (1.0 unless given).
+
+    Raises:
+        OptGestureError: an unknown term, a value that is not a number >= 0, or all zero.
+
+    """
+    out = dict.fromkeys(TERMS, 1.0)
+    for item in items or []:
+        name, sep, value = item.partition("=")
+        if not sep or name not in TERMS:
+            raise OptGestureError(
+                f"--priority '{item}': expected TERM=VALUE with TERM one of: {', '.join(TERMS)}"
+            )
+        try:
+            out[name] = float(value)
+        except ValueError:
+            raise OptGestureError(f"--priority '{item}': '{value}' is not a number") from None
+        if not out[name] >= 0:
+            raise OptGestureError(f"--priority '{item}': must be >= 0")
+    if sum(out.values()) <= 0:
+        raise OptGestureError("--priority: at least one term needs a priority > 0")
+    return out
+
+
+def score(
+    terms: Mapping[str, float], reference: Mapping[str, float], priorities: Mapping[str, float]
+) -> float:
+    """The objective: the priority-weighted mean of each term over its reference value."""
+    total = sum(priorities.values())
+    ratios = ((terms[t] + FLOORS[t]) / (reference[t] + FLOORS[t]) for t in TERMS)
+    return sum(priorities[t] * r for t, r in zip(TERMS, ratios, strict=True)) / total

@@ -1,0 +1,299 @@
+"""Tuning cost weights with Optuna: a study over the weights of one spec.
+
+Each trial sets the weights it draws in the spec, solves it (every trial has the NLP's
+structure, so the built solver is reused: weights are parameters of the NLP) and scores the
+verified result (:mod:`optgesture.tune.objective`). A trial whose trajectory fails
+verification, or that had to be degraded, is pruned: it never becomes the best. The first
+trial runs the spec's own weights, the reference of the score.
+
+Studies live in an Optuna storage (``sqlite:///tune.db``): running the same command again
+resumes the study until it holds the asked number of trials; several processes on one
+storage tune in parallel.
+"""
+
+from __future__ import annotations
+
+import copy
+import io
+import logging
+import math
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from optgesture.errors import MissingExtraError, OptGestureError
+from optgesture.spec import LoadedSpec, spec_from_dict
+from optgesture.spec.load import read_yaml
+from optgesture.tune.objective import TERMS, score, terms_of
+
+log = logging.getLogger(__name__)
+
+INSTALL = 'pip install "optgesture[batch]"  (or: pip install optuna)'
+# name -> (dotted spec key, log scale)
+PARAMS = {
+    "orientation": ("optimization.weights.orientation", True),
+    "velocity": ("optimization.weights.velocity", True),
+    "acceleration": ("optimization.weights.acceleration", True),
+    "rest": ("optimization.weights.rest", True),
+    "legibility": ("legibility.weight", False),
+}
+# the position weight sets the scale of the cost: only the others' ratios to it matter
+
+
+@dataclass(frozen=True)
+class Param:
+    """One tuned weight: its spec key and range."""
+
+    name: str
+    key: str
+    low: float
+    high: float
+    log: bool
+
+
+def _get(data: dict, dotted: str, default: float) -> float:
+    node: Any = data
+    for part in dotted.split("."):
+        if not isinstance(node, dict) or part not in node:
+            return default
+        node = node[part]
+    return float(node)
+
+
+def search_space(loaded: LoadedSpec, overrides: list[str] | None = None) -> list[Param]:
+    """The tuned weights: each within a factor 10 of the spec's value (legibility 0..0.9).
+
+    Args:
+        loaded: the spec.
+        overrides: ``NAME=LOW:HIGH`` to set a range, ``NAME=off`` to leave a weight as is.
+
+    Raises:
+        OptGestureError: an unknown name or a malformed range (the valid names listed).
+
+    """
+    w = loaded.spec.optimization.weights
+    space: dict[str, Param] = {}
+    for name, (key, log_scale) in PARAMS.items():
+        if name == "legibility":
+            space[name] = Param(name, key, 0.0, 0.9, False)
+            continue
+        v = float(getattr(w, name))
+        lo, hi = (v / 10, v * 10) if v > 0 else (1e-3, 10.0)
+        space[name] = Param(name, key, lo, hi, log_scale)
+    for item in overrides or []:
+        name, sep, rng = item.partition("=")
+        if not sep or name not in PARAMS:
+            raise OptGestureError(
+                f"--param '{item}': expected NAME=LOW:HIGH or NAME=off with NAME one of: "
+                f"{', '.join(PARAMS)}"
+            )
+        if rng == "off":
+            space.pop(name, None)
+            continue
+        lo_s, sep, hi_s = rng.partition(":")
+        try:
+            lo, hi = float(lo_s), float(hi_s)
+        except ValueError:
+            raise OptGestureError(f"--param '{item}': LOW:HIGH must be two numbers") from None
+        log_scale = PARAMS[name][1]
+        if not (sep and math.isfinite(lo) and math.isfinite(hi) and lo < hi) or (
+            log_scale and lo <= 0
+        ):
+            raise OptGestureError(
+                f"--param '{item}': need LOW < HIGH" + (" and LOW > 0" if log_scale else "")
+            )
+        if name == "legibility" and not (0 <= lo and hi < 1):
+            raise OptGestureError(f"--param '{item}': legibility lies in [0, 1)")
+        space[name] = Param(name, PARAMS[name][0], lo, hi, log_scale)
+    if not space:
+        raise OptGestureError("--param: every weight is off; nothing to tune")
+    return list(space.values())
+
+
+def _set(data: dict, dotted: str, value: float) -> None:
+    parts = dotted.split(".")
+    node = data
+    for part in parts[:-1]:
+        node = node.setdefault(part, {})
+    node[parts[-1]] = value
+
+
+def snippet(params: dict[str, float], header: str) -> str:
+    """The best weights as a YAML snippet to paste into a spec."""
+    doc: dict = {}
+    for name, value in params.items():
+        _set(doc, PARAMS[name][0], float(f"{value:.6g}"))
+    lines = [f"# {line}" for line in header.splitlines()]
+    return "\n".join(lines) + "\n" + yaml.safe_dump(doc, sort_keys=True)
+
+
+@dataclass(frozen=True)
+class TuneResult:
+    """A study's outcome: best trial, its weights and terms, and the snippet."""
+
+    study_name: str
+    trials: int
+    pruned: int
+    best_number: int
+    best_value: float
+    best_params: dict[str, float]
+    best_terms: dict[str, float]
+    reference: dict[str, float]
+    snippet: str
+    study: Any
+
+
+def _optuna() -> Any:
+    try:
+        import optuna
+    except ImportError:
+        raise MissingExtraError(f"Optuna is not installed; install it with: {INSTALL}") from None
+    return optuna
+
+
+def open_study(storage: str | None, name: str, seed: int) -> Any:
+    """Create or load a study (minimize) with a seeded TPE sampler.
+
+    Raises:
+        OptGestureError: the storage cannot be opened (one line, the URL named).
+
+    """
+    optuna = _optuna()
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    try:
+        return optuna.create_study(
+            study_name=name,
+            storage=storage,
+            direction="minimize",
+            sampler=optuna.samplers.TPESampler(seed=seed),
+            load_if_exists=True,
+        )
+    except Exception as exc:  # SQLAlchemy's errors, a bad URL
+        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise OptGestureError(f"cannot open the Optuna storage {storage}: {first}") from None
+
+
+def tune(
+    spec: str | Path,
+    trials: int,
+    storage: str | None = None,
+    study_name: str | None = None,
+    priorities: dict[str, float] | None = None,
+    overrides: list[str] | None = None,
+    seed: int = 0,
+    on_trial: Callable[[Any], None] | None = None,
+) -> TuneResult:
+    """Tune a spec's cost weights until the study holds ``trials`` finished trials.
+
+    Args:
+        spec: the spec file.
+        trials: finished trials the study should hold (earlier runs' count).
+        storage: an Optuna storage URL (``sqlite:///tune.db``), or None for memory.
+        study_name: default: the spec's name.
+        priorities: each term's priority (:func:`optgesture.tune.objective.parse_priorities`).
+        overrides: search-space overrides (:func:`search_space`).
+        seed: the sampler's seed.
+        on_trial: called after each trial (progress).
+
+    Raises:
+        SpecError: the spec is invalid.
+        OptGestureError: a bad range or storage, or no trial verified.
+
+    """
+    optuna = _optuna()
+    path = Path(spec)
+    data = read_yaml(path)
+    base = spec_from_dict(data, str(path), path.resolve().parent)
+    space = search_space(base, overrides)
+    prios = priorities or dict.fromkeys(TERMS, 1.0)
+    name = study_name or base.name
+    study = open_study(storage, name, seed)
+    finished = (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.PRUNED)
+    if not study.trials:
+        study.enqueue_trial({p.name: _get(data, p.key, _default(base, p)) for p in space})
+
+    def objective(trial: Any) -> float:
+        from optgesture.pipeline import solve
+
+        values = {p.name: trial.suggest_float(p.name, p.low, p.high, log=p.log) for p in space}
+        doc = copy.deepcopy(data)
+        for p in space:
+            _set(doc, p.key, values[p.name])
+        try:
+            result = solve(spec_from_dict(doc, str(path), path.resolve().parent))
+        except OptGestureError as exc:
+            trial.set_user_attr("failed", str(exc).splitlines()[0])
+            raise optuna.TrialPruned() from None
+        if not result.verified or result.degradation:
+            why = "degraded" if result.degradation else result.report.summary().splitlines()[0]
+            trial.set_user_attr("failed", why)
+            raise optuna.TrialPruned()
+        terms = terms_of(result)
+        trial.set_user_attr("terms", terms)
+        ref = study.user_attrs.get("reference")
+        if ref is None:  # the first verified trial: normally the spec's own weights
+            study.set_user_attr("reference", terms)
+            ref = terms
+        return score(terms, ref, prios)
+
+    done = sum(t.state in finished for t in study.trials)
+    if trials > done:
+        callbacks = [optuna.study.MaxTrialsCallback(trials, states=finished)]
+        if on_trial is not None:
+            callbacks.append(lambda _s, t: on_trial(t))
+        study.optimize(objective, n_trials=trials - done, callbacks=callbacks)
+    complete = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
+    if not complete:
+        raise OptGestureError(
+            f"{path}: no trial of study '{name}' verified; widen or move the ranges (--param)"
+        )
+    best = study.best_trial
+    pruned = sum(t.state == optuna.trial.TrialState.PRUNED for t in study.trials)
+    header = (
+        f"best of study '{name}' on {path.name}: trial {best.number} of {len(study.trials)}, "
+        f"objective {best.value:.4f}\n(1.0 scores like the spec's own weights; lower is better)"
+    )
+    return TuneResult(
+        name,
+        len(study.trials),
+        pruned,
+        best.number,
+        float(best.value),
+        dict(best.params),
+        dict(best.user_attrs.get("terms", {})),
+        dict(study.user_attrs.get("reference", {})),
+        snippet(dict(best.params), header),
+        study,
+    )
+
+
+def _default(base: LoadedSpec, p: Param) -> float:
+    if p.name == "legibility":
+        return float(base.spec.legibility.weight)
+    return float(getattr(base.spec.optimization.weights, p.name))
+
+
+def plot_study(study: Any, path: Path) -> Path:
+    """Write the study's optimization history as a PNG (atomically)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from optgesture.io.atomic import write_atomic
+
+    optuna = _optuna()
+    with warnings.catch_warnings():  # "experimental" since optuna 2.2
+        warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
+        ax = optuna.visualization.matplotlib.plot_optimization_history(study)
+    fig = ax.figure
+    fig.set_size_inches(8, 4.5)
+    fig.tight_layout()
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=100)
+    plt.close(fig)
+    return write_atomic(path, buf.getvalue())
