@@ -13,7 +13,7 @@ import logging
 import multiprocessing
 import os
 from abc import ABC, abstractmethod
-from collections.abc import Iterable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
 
@@ -22,6 +22,8 @@ from optgesture.batch.worker import Outcome, run_job
 from optgesture.errors import MissingExtraError, SchedulerError
 
 log = logging.getLogger(__name__)
+
+Task = Callable[[Job], Outcome]  # picklable: a module-level function
 
 # one thread per worker: the workers are the parallelism
 THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
@@ -33,6 +35,11 @@ def _crashed(job: Job, why: str) -> Outcome:
     return Outcome({**row, "status": "error", "message": why})
 
 
+def _one_line(exc: BaseException) -> str:
+    text = str(exc).splitlines()[0] if str(exc) else ""
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+
+
 class Backend(ABC):
     """Runs jobs; ``workers`` is how many run at once."""
 
@@ -40,8 +47,8 @@ class Backend(ABC):
     workers: int = 1
 
     @abstractmethod
-    def run(self, jobs: Iterable[Job]) -> Iterator[tuple[Job, Outcome]]:
-        """Yield each job with its outcome as it finishes."""
+    def run(self, jobs: Iterable[Job], fn: Task = run_job) -> Iterator[tuple[Job, Outcome]]:
+        """Yield each job with its outcome (``fn(job)``) as it finishes."""
 
     def close(self) -> None:  # noqa: B027 - optional hook
         """Release the workers."""
@@ -58,10 +65,14 @@ class InProcess(Backend):
 
     name = "in-process"
 
-    def run(self, jobs: Iterable[Job]) -> Iterator[tuple[Job, Outcome]]:
+    def run(self, jobs: Iterable[Job], fn: Task = run_job) -> Iterator[tuple[Job, Outcome]]:
         """Yield each job with its outcome, in order."""
         for job in jobs:
-            yield job, run_job(job)
+            try:
+                outcome = fn(job)
+            except Exception as exc:  # run_job never raises; another task might
+                outcome = _crashed(job, _one_line(exc))
+            yield job, outcome
 
 
 class LocalPool(Backend):
@@ -83,31 +94,37 @@ class LocalPool(Backend):
         ctx = multiprocessing.get_context("spawn")
         return ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
 
-    def run(self, jobs: Iterable[Job]) -> Iterator[tuple[Job, Outcome]]:
+    def run(self, jobs: Iterable[Job], fn: Task = run_job) -> Iterator[tuple[Job, Outcome]]:
         """Yield each job with its outcome as it finishes."""
         queue = list(jobs)[::-1]
         suspects: set[str] = set()
         self._pool = self._new_pool()
         try:
-            yield from self._drain(queue, suspects)
+            yield from self._drain(queue, suspects, fn)
         finally:
             self.close()
 
-    def _drain(self, queue: list[Job], suspects: set[str]) -> Iterator[tuple[Job, Outcome]]:
+    def _drain(
+        self, queue: list[Job], suspects: set[str], fn: Task
+    ) -> Iterator[tuple[Job, Outcome]]:
         assert self._pool is not None
         flight: dict[Future, Job] = {}
         while queue or flight:
             while queue and len(flight) < 2 * self.workers:
                 job = queue.pop()
-                flight[self._pool.submit(run_job, job)] = job
+                flight[self._pool.submit(fn, job)] = job
             done, _ = wait(flight, return_when=FIRST_COMPLETED)
             broken = []
             for fut in done:
                 job = flight.pop(fut)
                 try:
-                    yield job, fut.result()
+                    outcome = fut.result()
                 except BrokenProcessPool:
                     broken.append(job)
+                    continue
+                except Exception as exc:  # the task raised, or its outcome did not pickle
+                    outcome = _crashed(job, _one_line(exc))
+                yield job, outcome
             if broken:
                 broken += list(flight.values())
                 flight.clear()
@@ -169,7 +186,7 @@ class DaskBackend(Backend):
         info = self._client.scheduler_info()
         self.workers = max(1, len(info.get("workers", {})))
 
-    def run(self, jobs: Iterable[Job]) -> Iterator[tuple[Job, Outcome]]:
+    def run(self, jobs: Iterable[Job], fn: Task = run_job) -> Iterator[tuple[Job, Outcome]]:
         """Yield each job with its outcome as it finishes."""
         from distributed import as_completed
 
@@ -179,7 +196,7 @@ class DaskBackend(Backend):
 
         def submit() -> None:
             job = queue.pop()
-            fut = self._client.submit(run_job, job, key=f"og-{job.name}-{job.digest}", pure=False)
+            fut = self._client.submit(fn, job, key=f"og-{job.name}-{job.digest}", pure=False)
             flight[fut.key] = job
             pending.add(fut)
 
@@ -189,9 +206,8 @@ class DaskBackend(Backend):
             job = flight.pop(fut.key)
             try:
                 outcome = fut.result()
-            except Exception as exc:  # KilledWorker, a lost connection
-                first = str(exc).splitlines()[0] if str(exc) else ""
-                outcome = _crashed(job, f"the Dask task failed: {type(exc).__name__} {first}")
+            except Exception as exc:  # KilledWorker, a lost connection, the task raised
+                outcome = _crashed(job, f"the Dask task failed: {_one_line(exc)}")
             fut.release()
             yield job, outcome
             if queue:

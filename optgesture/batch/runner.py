@@ -26,10 +26,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from optgesture.batch.backends import Backend
+from optgesture.batch.backends import Backend, Task
 from optgesture.batch.index import write_index
 from optgesture.batch.sweep import Job
-from optgesture.batch.worker import UNVERIFIED_FILE, VERIFIED_FILE, Outcome
+from optgesture.batch.worker import UNVERIFIED_FILE, VERIFIED_FILE, Outcome, run_job
 from optgesture.errors import OptGestureError
 from optgesture.io.atomic import write_atomic
 
@@ -86,6 +86,16 @@ def check_writable(folder: Path) -> None:
         ) from None
 
 
+def remove_partial(folder: Path) -> int:
+    """Delete the temporary files a killed run left (``.<name>.<random>.tmp``); their count."""
+    n = 0
+    for tmp in [*folder.glob(".*.tmp"), *folder.glob("*/.*.tmp")]:
+        with contextlib.suppress(FileNotFoundError):
+            tmp.unlink()
+            n += 1
+    return n
+
+
 def finished_row(folder: Path, job: Job, retry_failed: bool = False) -> dict[str, Any] | None:
     """The row of a job finished in an earlier run, or None if it must run."""
     path = folder / job.name / ROW_FILE
@@ -124,6 +134,7 @@ def run_batch(
     retry_failed: bool = False,
     on_start: Callable[[int, int], None] | None = None,
     on_outcome: Callable[[Job, Outcome], None] | None = None,
+    task: Task = run_job,
 ) -> Summary:
     """Run a batch into a folder.
 
@@ -134,6 +145,7 @@ def run_batch(
         retry_failed: also run again the problems that finished without verifying.
         on_start: called with (problems to run, problems skipped) before the first runs.
         on_outcome: called as each problem finishes (progress bars).
+        task: what a worker does with a job (a module-level function, so that it pickles).
 
     Returns:
         The summary; the index is written even when the run is interrupted.
@@ -141,6 +153,8 @@ def run_batch(
     """
     t0 = time.perf_counter()
     check_writable(folder)
+    if remove_partial(folder):
+        log.info("removed the temporary files of an interrupted run")
     rows: dict[str, dict[str, Any]] = {}
     todo: list[Job] = []
     for job in jobs:
@@ -154,7 +168,7 @@ def run_batch(
         on_start(len(todo), len(rows))
     log.info("%d problems to run, %d finished earlier", len(todo), len(rows))
     try:
-        for job, outcome in backend.run(todo):
+        for job, outcome in backend.run(todo, task):
             write_outcome(folder, outcome)
             rows[job.name] = outcome.row
             summary.ran.append(job.name)

@@ -11,7 +11,7 @@ A sweep file has a single top-level ``sweep`` block::
         timing.duration: [4.0, 6.0]
         object:                     # a mapping labels its values (needed for mappings)
           ball: {primitive: sphere, size: 0.3}
-          box: {primitive: box, size: [0.3, 0.2, 0.2]}
+          box: {primitive: box, size: 0.3}
 
 Each problem is the base spec with one value per axis set at the axis' key, named
 ``<name>.<axis>-<label>...`` (``ball.robot-pr2.duration-4.object-box``): names are stable

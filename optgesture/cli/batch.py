@@ -18,7 +18,8 @@ from rich.progress import (
 )
 from rich.table import Table
 
-from optgesture.cli import EXIT_FAILED, Verbose, _bad_input, _setup_logging, app, err, out
+import optgesture.cli as _cli
+from optgesture.cli import EXIT_FAILED, Verbose, _bad_input, _setup_logging, app
 from optgesture.errors import OptGestureError
 
 Jobs = Annotated[
@@ -74,12 +75,12 @@ def batch(
             done = finished_row(output, job, retry_failed) is not None
             mark = " (finished)" if done else ""
             where = job.source.split(" [")[0]
-            out.print(
+            _cli.out.print(
                 f"{escape(job.name)}{mark}  [dim]({escape(where)})[/]",
                 highlight=False,
                 soft_wrap=True,
             )
-        out.print(f"{len(todo)} problems")
+        _cli.out.print(f"{len(todo)} problems")
         return
     n = jobs or _default_jobs()
     try:
@@ -95,7 +96,7 @@ def batch(
         TimeElapsedColumn(),
         TextColumn("ETA"),
         TimeRemainingColumn(),
-        console=err,
+        console=_cli.err,
         transient=False,
     )
     task = progress.add_task("batch", total=None, failed=0)
@@ -104,7 +105,7 @@ def batch(
     def on_start(to_run: int, skipped: int) -> None:
         progress.update(task, total=to_run, description=f"{backend.name}")
         if skipped:
-            err.print(f"{skipped} problems finished earlier: skipped")
+            _cli.err.print(f"{skipped} problems finished earlier: skipped")
 
     def on_outcome(job, outcome) -> None:  # noqa: ANN001
         nonlocal failed
@@ -115,7 +116,7 @@ def batch(
         with backend, progress:
             summary = run_batch(todo, output, backend, retry_failed, on_start, on_outcome)
     except KeyboardInterrupt:
-        err.print("interrupted: finished problems are kept; run the batch again to go on")
+        _cli.err.print("interrupted: finished problems are kept; run the batch again to go on")
         raise typer.Exit(130) from None
     except OptGestureError as exc:
         raise _bad_input(exc) from None
@@ -127,7 +128,7 @@ def batch(
 def _print_summary(summary) -> None:  # noqa: ANN001 - Summary, imported lazily
     counts = summary.counts
     line = ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
-    out.print(
+    _cli.out.print(
         f"{len(summary.rows)} problems: {line}; ran {len(summary.ran)} in "
         f"{summary.wall_time:.1f} s, skipped {len(summary.skipped)}"
     )
@@ -138,5 +139,5 @@ def _print_summary(summary) -> None:  # noqa: ANN001 - Summary, imported lazily
         table.add_column("why")
         for r in summary.failures:
             table.add_row(escape(r["name"]), r.get("status", ""), escape(r.get("message", "")))
-        out.print(table)
-    out.print(f"wrote {escape(str(summary.index))}")
+        _cli.out.print(table)
+    _cli.out.print(f"wrote {escape(str(summary.index))}")

@@ -10,7 +10,8 @@ from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
-from optgesture.cli import Verbose, _bad_input, _setup_logging, app, err, out
+import optgesture.cli as _cli
+from optgesture.cli import Verbose, _bad_input, _setup_logging, app
 from optgesture.errors import OptGestureError
 from optgesture.io.atomic import write_atomic
 
@@ -59,7 +60,7 @@ def tune(
             MofNCompleteColumn(),
             TextColumn("best {task.fields[best]}"),
             TimeRemainingColumn(),
-            console=err,
+            console=_cli.err,
         ) as progress:
             task = progress.add_task("tune", total=trials, best="-")
 
@@ -80,8 +81,8 @@ def tune(
     table.add_column("best")
     for t, ref in result.reference.items():
         table.add_row(t, f"{ref:.4g}", f"{result.best_terms.get(t, float('nan')):.4g}")
-    out.print(table)
-    out.print(
+    _cli.out.print(table)
+    _cli.out.print(
         f"best: trial {result.best_number}, objective {result.best_value:.4f} "
         f"({result.trials} trials, {result.pruned} pruned: unverified or degraded)"
     )
@@ -89,8 +90,8 @@ def tune(
         write_atomic(target, result.snippet)
         if plot is not None:
             plot_study(result.study, plot)
-            out.print(f"wrote {escape(str(plot))}")
+            _cli.out.print(f"wrote {escape(str(plot))}")
     except OSError as exc:
         raise _bad_input(f"{target}: cannot write ({exc.strerror})") from None
-    out.print(escape(result.snippet), highlight=False)
-    out.print(f"wrote {escape(str(target))}")
+    _cli.out.print(escape(result.snippet), highlight=False)
+    _cli.out.print(f"wrote {escape(str(target))}")

@@ -1,0 +1,251 @@
+"""Batches: isolated failures, resumption, atomic outputs, index, pool and Dask alike."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from optgesture.batch import DaskBackend, InProcess, LocalPool, collect, make_job, read_index
+from optgesture.batch.runner import ROW_FILE, check_writable, run_batch
+from optgesture.batch.worker import Outcome, run_job
+from optgesture.errors import MissingExtraError, OptGestureError, SchedulerError
+from optgesture.io.trajectory import read_trajectory
+from optgesture.pipeline import solve
+from optgesture.spec.load import read_yaml
+from tests.utils import PROBLEMS, ROOT, write_yaml
+
+BALL = PROBLEMS / "pr2_ball.yaml"
+
+
+def _job(name: str, **changes):
+    data = read_yaml(BALL)
+    for dotted, value in changes.items():
+        node = data
+        *head, last = dotted.split("__")
+        for part in head:
+            node = node.setdefault(part, {})
+        node[last] = value
+    data["name"] = name
+    return make_job(name, data, f"{BALL} [{name}]", PROBLEMS)
+
+
+@pytest.fixture(scope="module")
+def jobs():
+    """A problem that verifies, one whose solve fails, one whose input is invalid."""
+    good = _job("good", sampling__n=16)
+    failing = _job(
+        "failing", sampling__n=16, optimization__max_iterations=2, degradation__enabled=False
+    )
+    invalid = _job("invalid", sampling__n=16, robot="no_such_robot")
+    return [good, failing, invalid]
+
+
+def _crash_on_invalid(job):
+    if job.name == "invalid":
+        raise RuntimeError("boom")
+    return run_job(job)
+
+
+@pytest.fixture(scope="module")
+def serial(jobs, tmp_path_factory):
+    folder = tmp_path_factory.mktemp("serial")
+    return folder, run_batch(jobs, folder, InProcess())
+
+
+def _positions(folder, name):
+    return read_trajectory(folder / name / "trajectory.json")["positions"]
+
+
+def test_failures_are_isolated_and_summarized(serial):
+    folder, summary = serial
+    status = {r["name"]: r["status"] for r in summary.rows}
+    assert status == {"good": "verified", "failing": "failed", "invalid": "invalid"}
+    rows = {r["name"]: r for r in summary.rows}
+    assert "Maximum_Iterations_Exceeded" in rows["failing"]["message"]
+    assert "no_such_robot" in rows["invalid"]["message"] and "robot" in rows["invalid"]["message"]
+    assert [r["name"] for r in summary.failures] == ["failing", "invalid"]
+    assert summary.counts == {"verified": 1, "failed": 1, "invalid": 1}
+    assert (folder / "good" / "trajectory.json").is_file()
+    assert not (folder / "failing" / "trajectory.json").exists()
+
+
+def test_index_has_one_row_per_problem_in_order(serial, jobs):
+    folder, summary = serial
+    index = read_index(folder / "index.csv")
+    assert [r["name"] for r in index] == [j.name for j in jobs]
+    good = index[0]
+    doc = read_trajectory(folder / "good" / "trajectory.json")
+    m = doc["verification"]["metrics"]
+    assert float(good["position_error_max_mm"]) == pytest.approx(m["position_error_max_mm"])
+    assert float(good["duration_s"]) == pytest.approx(doc["times"][-1], abs=0.01)
+    assert good["robot"] == "pr2" and int(good["n_targets"]) == 16
+    assert index[1]["position_error_max_mm"] == ""  # did not solve: empty cells
+
+
+def test_batch_output_equals_a_single_solve(serial, jobs):
+    folder, _ = serial
+    alone = solve(jobs[0].loaded())
+    np.testing.assert_array_equal(_positions(folder, "good"), alone.timed.positions)
+
+
+def test_resume_skips_finished_problems(serial, jobs):
+    folder, first = serial
+
+    def never(job):
+        raise AssertionError(f"{job.name} ran again")
+
+    again = run_batch(jobs, folder, InProcess(), task=never)
+    assert again.ran == [] and sorted(again.skipped) == sorted(j.name for j in jobs)
+    assert [r["status"] for r in again.rows] == [r["status"] for r in first.rows]
+
+
+def test_changed_spec_and_retry_failed_run_again(serial, jobs, tmp_path):
+    folder, _ = serial
+    ran = []
+
+    def record(job):
+        ran.append(job.name)
+        return Outcome({"name": job.name, "digest": job.digest, "status": "failed", "message": "x"})
+
+    changed = [jobs[0], _job("failing", sampling__n=16, optimization__max_iterations=3), jobs[2]]
+    run_batch(changed, folder, InProcess(), task=record)
+    assert ran == ["failing"]  # its spec changed: stale
+    ran.clear()
+    run_batch(changed, folder, InProcess(), retry_failed=True, task=record)
+    assert ran == ["failing", "invalid"]
+
+
+def test_unexpected_error_is_a_row_not_a_crash(jobs, tmp_path, monkeypatch):
+    summary = run_batch(jobs[2:], tmp_path, InProcess(), task=_crash_on_invalid)
+    assert summary.rows[0]["status"] == "error"
+    assert summary.rows[0]["message"] == "RuntimeError: boom"
+
+    def bug(loaded):
+        raise ZeroDivisionError("a bug in one problem")
+
+    monkeypatch.setattr("optgesture.pipeline.solve", bug)
+    outcome = run_job(jobs[0])
+    assert outcome.row["status"] == "error" and outcome.files == {}
+    assert outcome.row["message"] == "ZeroDivisionError: a bug in one problem"
+    assert "Traceback" in outcome.row["traceback"]
+
+
+def test_local_pool_gives_the_same_outputs(serial, jobs, tmp_path):
+    folder, first = serial
+    with LocalPool(2) as pool:
+        summary = run_batch(jobs, tmp_path, pool)
+    assert [r["status"] for r in summary.rows] == [r["status"] for r in first.rows]
+    np.testing.assert_array_equal(_positions(tmp_path, "good"), _positions(folder, "good"))
+
+
+def _die_on_good(job):
+    if job.name == "good":
+        os._exit(3)  # a crash in native code, as far as the pool can tell
+    return Outcome({"name": job.name, "digest": job.digest, "status": "verified", "message": ""})
+
+
+def test_local_pool_survives_a_dying_worker(jobs, tmp_path):
+    with LocalPool(2) as pool:
+        summary = run_batch(jobs, tmp_path, pool, task=_die_on_good)
+    rows = {r["name"]: r for r in summary.rows}
+    assert rows["good"]["status"] == "error"
+    assert "worker process died" in rows["good"]["message"]
+    assert len(summary.rows) == 3
+
+
+def test_dask_local_cluster_gives_the_same_outputs_and_resumes(serial, jobs, tmp_path):
+    folder, first = serial
+    with DaskBackend(None, 2) as backend:
+        assert backend.workers == 2
+        summary = run_batch(jobs, tmp_path, backend)
+        assert [r["status"] for r in summary.rows] == [r["status"] for r in first.rows]
+        np.testing.assert_array_equal(_positions(tmp_path, "good"), _positions(folder, "good"))
+        again = run_batch(jobs, tmp_path, backend)
+    assert again.ran == [] and len(again.skipped) == 3
+
+
+def test_unreachable_scheduler_is_one_line():
+    with pytest.raises(
+        SchedulerError, match="cannot reach the Dask scheduler at tcp://127.0.0.1:9"
+    ):
+        DaskBackend("tcp://127.0.0.1:9", timeout=1)
+
+
+def test_dask_missing_names_the_install_command(monkeypatch):
+    monkeypatch.setitem(sys.modules, "distributed", None)
+    with pytest.raises(MissingExtraError, match=r'pip install "optgesture\[batch\]"'):
+        DaskBackend(None, 1)
+
+
+def test_unwritable_output_folder(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    with pytest.raises(OptGestureError, match="output folder is not writable"):
+        check_writable(blocker / "out")
+    with pytest.raises(OptGestureError, match="output folder is not writable"):
+        check_writable(blocker)
+
+
+def test_killed_batch_loses_nothing_and_resumes(tmp_path):
+    sweep = write_yaml(
+        tmp_path,
+        f"""
+        sweep:
+          base: {BALL}
+          name: k
+          grid:
+            sampling.n: [8, 12, 16, 20]
+        """,
+    )
+    out = tmp_path / "out"
+    env = {k: v for k, v in os.environ.items() if k not in ("FORCE_COLOR",)}
+    env["PYTHONPATH"] = str(ROOT)
+    cmd = [sys.executable, "-m", "optgesture", "batch", str(sweep), "-o", str(out), "-j", "1"]
+    proc = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline and not list(out.glob(f"*/{ROW_FILE}")):
+        time.sleep(0.05)
+    time.sleep(0.3)  # somewhere inside the next problem
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    finished = sorted(p.parent.name for p in out.glob(f"*/{ROW_FILE}"))
+    assert 1 <= len(finished) < 4
+    for name in finished:  # every finished problem is whole
+        row = json.loads((out / name / ROW_FILE).read_text())
+        read_trajectory(out / name / row["trajectory"])
+    before = {n: (out / n / ROW_FILE).read_text() for n in finished}
+    done = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert f"{len(finished)} problems finished earlier: skipped" in done.stderr
+    assert not list(out.rglob("*.tmp"))  # nothing half-written is left
+    for n, text in before.items():
+        assert (out / n / ROW_FILE).read_text() == text  # not solved again
+    index = read_index(out / "index.csv")
+    assert [r["name"] for r in index] == [f"k.n-{n}" for n in (8, 12, 16, 20)]
+    assert {r["status"] for r in index} == {"verified"}
+
+
+def test_collect_and_run_a_sweep_in_process(tmp_path):
+    sweep = write_yaml(
+        tmp_path,
+        f"""
+        sweep:
+          base: {BALL}
+          name: s
+          grid:
+            timing.duration: [4.0, 6.0]
+            sampling.n: [12]
+        """,
+    )
+    summary = run_batch(collect([str(sweep)]), tmp_path / "out", InProcess())
+    assert [r["name"] for r in summary.rows] == ["s.duration-4.n-12", "s.duration-6.n-12"]
+    strokes = [
+        read_trajectory(tmp_path / "out" / r["name"] / "trajectory.json") for r in summary.rows
+    ]
+    got = [d["timing"]["phases"]["stroke"] for d in strokes]
+    assert got == pytest.approx([4.0, 6.0], abs=0.02)

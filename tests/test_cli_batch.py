@@ -1,0 +1,132 @@
+"""``optgesture batch`` and ``optgesture tune``: exit codes, one-line errors, outputs."""
+
+import re
+
+import pytest
+import yaml
+from rich.console import Console
+from typer.testing import CliRunner
+
+from optgesture import cli
+from optgesture.batch import read_index
+from optgesture.cli import app
+from optgesture.spec.load import read_yaml
+from tests.utils import PROBLEMS, is_one_line, write_yaml
+
+GRID = PROBLEMS / "sweeps" / "pr2_ball_grid.yaml"
+ANSI = re.compile(r"\x1b\[[0-9;?]*[a-zA-Z]")
+
+
+@pytest.fixture(scope="module", autouse=True)
+def plain_consoles():
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(cli, "out", Console(force_terminal=False, no_color=True, width=200))
+        mp.setattr(cli, "err", Console(stderr=True, force_terminal=False, no_color=True))
+        yield
+
+
+def invoke(*args):
+    result = CliRunner().invoke(app, [str(a) for a in args])
+    assert result.exception is None or isinstance(result.exception, SystemExit), result.exception
+    assert "Traceback" not in result.output
+    return result
+
+
+def assert_bad_input(result, *mentions):
+    assert result.exit_code == 2, result.output
+    lines = [ln for ln in ANSI.sub("", result.stderr).splitlines() if ln.startswith("error: ")]
+    assert len(lines) == 1 and is_one_line(lines[0]), result.stderr
+    for text in mentions:
+        assert text in lines[0], f"{text!r} not in {lines[0]!r}"
+
+
+def test_dry_run_lists_the_grid_and_writes_nothing(tmp_path):
+    out = tmp_path / "out"
+    result = invoke("batch", GRID, "--dry-run", "-o", out)
+    assert result.exit_code == 0, result.output
+    names = [ln.split()[0] for ln in result.stdout.splitlines()[:-1]]
+    assert len(names) == 12 and names[0] == "ball.size-0.26.duration-4.orientation-1"
+    assert result.stdout.splitlines()[-1] == "12 problems"
+    assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    "args, mentions",
+    [
+        (["nothing/*.yaml"], ["no file matches this pattern"]),
+        ([str(GRID), "--max-problems", "5"], ["expands to 12 problems", "--max-problems = 5"]),
+        ([str(PROBLEMS / "pr2_ball.yaml"), "--scheduler", "tcp://127.0.0.1:9",
+          "--connect-timeout", "1"], ["cannot reach the Dask scheduler at tcp://127.0.0.1:9"]),
+        ([str(PROBLEMS / "pr2_ball.yaml"), "--scheduler", "tcp://x:1", "--cluster", "local"],
+         ["not both"]),
+        ([str(PROBLEMS / "pr2_ball.yaml"), "--cluster", "slurm"], ["valid clusters are: local"]),
+    ],
+)  # fmt: skip
+def test_batch_bad_input(tmp_path, args, mentions):
+    args = [a.replace("nothing/", f"{tmp_path}/nothing/") for a in args]
+    assert_bad_input(invoke("batch", *args, "-o", tmp_path / "out"), *mentions)
+    assert not list((tmp_path / "out").glob("*/row.json"))
+
+
+def test_batch_into_an_unwritable_folder(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    result = invoke("batch", PROBLEMS / "pr2_ball.yaml", "-o", blocker / "out")
+    assert_bad_input(result, str(blocker / "out"), "not writable")
+
+
+def test_sweep_with_an_empty_axis(tmp_path):
+    path = write_yaml(
+        tmp_path, f"sweep: {{base: {PROBLEMS / 'pr2_ball.yaml'}, grid: {{robot: []}}}}"
+    )
+    assert_bad_input(invoke("batch", path, "-o", tmp_path / "o"), "sweep.grid.robot", "nothing")
+
+
+def test_batch_with_a_failing_problem_exits_1_and_lists_it(tmp_path):
+    data = read_yaml(PROBLEMS / "pr2_ball.yaml")
+    data["sampling"]["n"] = 8
+    del data["name"]  # named after their files
+    good = write_yaml(tmp_path, yaml.safe_dump(data), "good.yaml")
+    data["optimization"]["max_iterations"] = 2
+    data["degradation"] = {"enabled": False}
+    bad = write_yaml(tmp_path, yaml.safe_dump(data), "bad.yaml")
+    out = tmp_path / "out"
+    result = invoke("batch", good, bad, "-o", out, "-j", "1")
+    assert result.exit_code == 1, result.output
+    assert "2 problems: 1 failed, 1 verified" in result.stdout
+    assert "bad" in result.stdout and "Maximum_Iterations_Exceeded" in result.stdout
+    index = read_index(out / "index.csv")
+    assert [(r["name"], r["status"]) for r in index] == [("good", "verified"), ("bad", "failed")]
+
+
+def test_tune_writes_a_snippet_and_a_plot(tmp_path):
+    data = read_yaml(PROBLEMS / "pr2_ball.yaml")
+    data["sampling"]["n"] = 8
+    spec = write_yaml(tmp_path, yaml.safe_dump(data), "s.yaml")
+    snippet, plot = tmp_path / "best.yaml", tmp_path / "study.png"
+    result = invoke(
+        "tune", spec, "--trials", "2", "--param", "legibility=off", "--priority", "smoothness=2",
+        "-o", snippet, "--plot", plot, "--storage", f"sqlite:///{tmp_path / 't.db'}",
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    best = yaml.safe_load(snippet.read_text())
+    assert set(best["optimization"]["weights"]) == {
+        "orientation",
+        "velocity",
+        "acceleration",
+        "rest",
+    }
+    assert "legibility" not in best
+    assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.mark.parametrize(
+    "args, mentions",
+    [
+        (["--param", "speed=1:2"], ["--param 'speed=1:2'", "orientation"]),
+        (["--priority", "speed=1"], ["--priority 'speed=1'", "tracking"]),
+        (["-o", "/no/such/folder/best.yaml"], ["its folder does not exist"]),
+    ],
+)
+def test_tune_bad_input(args, mentions):
+    assert_bad_input(invoke("tune", PROBLEMS / "pr2_ball.yaml", *args), *mentions)
