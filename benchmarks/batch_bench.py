@@ -19,7 +19,7 @@ structure: the ball's centre moved by up to a few cm, ``timing.duration`` among 
    with ``t_i`` the arrival of the i-th outcome (each worker's first, cold problem left
    out). ``LocalPool.run`` starts a new pool at each call, so its start-up is estimated as
    ``wall - N / steady``; the Dask client is kept, and the job list is run through it a second
-   time (warm workers) as a check of that estimate;
+   time (warm workers; the same specs under new names) as a check of that estimate;
 3. the targets of the issue (>= 20 problems/s per core with solver reuse; Dask LocalCluster
    within 15% of the local pool), and the machine.
 
@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import argparse
 import copy
+import dataclasses
 import importlib.metadata
 import os
 import platform
@@ -69,9 +70,9 @@ SPEC = ROOT / "problems" / "pr2_ball.yaml"
 TARGET_PER_CORE = 20.0  # reference-class problems per second per core, with solver reuse
 TARGET_DASK = 0.15  # Dask LocalCluster at most this much slower than the local pool
 
-#: The variants. Durations below ~5.5 s are infeasible for the reference and degrade (the
+#: The variants. Durations below ~7 s are infeasible for some variants, which degrade (the
 #: pipeline re-solves with other settings, hence other NLP structures): not reference-class.
-DURATIONS = (6.0, 7.0, 8.0)  # [s] timing.duration
+DURATIONS = (8.0, 9.0, 10.0)  # [s] timing.duration
 ORIENTATION_WEIGHTS = (5.0, 10.0, 20.0)  # optimization.weights.orientation
 SHIFT = 0.03  # [m] largest move of the ball's centre along each axis
 
@@ -114,9 +115,7 @@ def warm_up_job(jit: bool = False) -> Job:
     """The reference itself with the first duration: same structure, not one of the timed."""
     base = read_yaml(SPEC)
     name = "warm-up-jit" if jit else "warm-up"
-    return variant(
-        base, name, base["object"]["centre"], DURATIONS[0], ORIENTATION_WEIGHTS[1], jit
-    )
+    return variant(base, name, base["object"]["centre"], DURATIONS[0], ORIENTATION_WEIGHTS[1], jit)
 
 
 # --------------------------------------------------------------------------------------------
@@ -194,9 +193,9 @@ def steady(arrivals: list[float], workers: int) -> float:
 
 
 def parallel(
-    make: Callable[[], Backend], jobs: list[Job], passes: int
+    make: Callable[[], Backend], passes: list[list[Job]]
 ) -> tuple[float, float, list[Pass], float, int]:
-    """Create a backend, run the jobs through it ``passes`` times, close it.
+    """Create a backend, run each job list through it in turn, close it.
 
     Returns:
         The time of creation and when it returned, the passes, the time of the close, and the
@@ -208,7 +207,7 @@ def parallel(
     t_created = time.perf_counter()
     out: list[Pass] = []
     try:
-        for _ in range(passes):
+        for jobs in passes:
             start = time.perf_counter()
             arrivals, rows, size = [], [], 0
             for _job, outcome in backend.run(jobs):
@@ -239,8 +238,13 @@ class ParallelResult:
 def measure_backend(
     label: str, make: Callable[[], Backend], jobs: list[Job], workers: int, passes: int
 ) -> ParallelResult:
+    # the 2nd pass runs the same specs under other names: DaskBackend keys a task by name and
+    # digest, and a key the cluster still holds returns its old result without running
+    lists = [jobs] + [
+        [dataclasses.replace(j, name=f"{j.name}.{k + 1}") for j in jobs] for k in range(1, passes)
+    ]
     try:
-        t0, t_created, got, t_closed, w = parallel(make, jobs, passes)
+        t0, t_created, got, t_closed, w = parallel(make, lists)
     except (MissingExtraError, SchedulerError, OSError) as exc:
         first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
         bad = Run(label, cores=workers, error=first)
@@ -265,7 +269,9 @@ def measure_backend(
         res.warm.note = "same client, warm workers"
         first = {r["name"]: r.get("wall_time_s") for r in p.rows}
         # a worker times each problem: the same figure twice is a result not computed again
-        res.stale = sorted(r["name"] for r in q.rows if first.get(r["name"]) == r["wall_time_s"])
+        res.stale = sorted(
+            r["name"] for r in q.rows if first.get(r["name"].rsplit(".", 1)[0]) == r["wall_time_s"]
+        )
     return res
 
 
@@ -339,8 +345,10 @@ def not_verified(runs: list[Run]) -> list[str]:
                     f"  {r.label}: {row['name']} {row.get('status')}: {row.get('message', '')}"
                 )
             elif row.get("degraded"):
-                lines.append(f"  {r.label}: {row['name']} verified after {row['degraded']} "
-                             "degradation steps (not reference-class)")
+                lines.append(
+                    f"  {r.label}: {row['name']} verified after {row['degraded']} "
+                    "degradation steps (not reference-class)"
+                )
     return lines
 
 
@@ -410,13 +418,13 @@ def run(args: argparse.Namespace) -> None:
     # the table ------------------------------------------------------------------------------
     print("Throughput (ratio: problems/s against the baseline, serial with solver reuse)")
     print("\n".join(table(runs, reuse)))
-    bad = not_verified(runs)
-    total = sum(r.n for r in runs if r.note != pool.steady.note and "steady" not in r.label)
-    n_ver = sum(
-        r.statuses.get("verified", 0) for r in runs if "steady" not in r.label and not r.error
-    )
+    counted = [r for r in runs if not r.error and "steady" not in r.label]  # steady: cold's
+    bad = not_verified(counted)
+    total = sum(r.n for r in counted)
+    n_ver = sum(r.statuses.get("verified", 0) for r in counted)
     print(f"statuses: {n_ver} of {total} problem runs verified" + (":" if bad else ""))
-    print("\n".join(bad))
+    if bad:
+        print("\n".join(bad))
     print()
 
     # optimization stage alone ----------------------------------------------------------------
@@ -467,7 +475,9 @@ def run(args: argparse.Namespace) -> None:
         )
     print(
         "  LocalPool.run starts a new pool (spawn) at each call: its start-up is paid per "
-        "batch, so it has no 2nd pass; the Dask client is kept for one"
+        "batch, so it has no 2nd pass; the Dask client is kept for one (the same specs "
+        "renamed: DaskBackend's task keys are name + digest, and a key the cluster still holds "
+        "returns the earlier result without running)"
     )
     if dask is not None and dask.stale:
         print(
@@ -483,10 +493,8 @@ def run(args: argparse.Namespace) -> None:
     print(hdr)
     print("-" * len(hdr))
     per = reuse.per_core
-    print(
-        f"{'serial with solver reuse: >= %.0f problems/s per core' % TARGET_PER_CORE:62s} "
-        f"{per:18.3f} /s  {verdict(per >= TARGET_PER_CORE)}"
-    )
+    label = f"serial with solver reuse: >= {TARGET_PER_CORE:.0f} problems/s per core"
+    print(f"{label:62s} {per:18.3f} /s  {verdict(per >= TARGET_PER_CORE)}")
     if not pool.steady.error:
         pp = pool.steady.per_core
         print(
@@ -515,8 +523,10 @@ def run(args: argparse.Namespace) -> None:
                 f"{verdict(ratio >= floor)}"
             )
     print()
-    print(f"total benchmark time {time.perf_counter() - t_bench:.1f} s; load average at the "
-          f"end {os.getloadavg()[0]:.2f}")
+    print(
+        f"total benchmark time {time.perf_counter() - t_bench:.1f} s; load average at the "
+        f"end {os.getloadavg()[0]:.2f}"
+    )
     v = m["versions"]
     print(
         f"machine: {m['cpu']}, {m['cores']} cores ({m['usable']} usable); Python {m['python']}, "

@@ -196,7 +196,8 @@ class DaskBackend(Backend):
 
         def submit() -> None:
             job = queue.pop()
-            fut = self._client.submit(fn, job, key=f"og-{job.name}-{job.digest}", pure=False)
+            # pure=False: a fresh key each time (a reused key could return an earlier result)
+            fut = self._client.submit(fn, job, pure=False)
             flight[fut.key] = job
             pending.add(fut)
 

@@ -28,6 +28,7 @@ FIRST = (
     "solves",
     "solve_time_s",
     "build_time_s",
+    "solver_reused",
     "wall_time_s",
     "duration_s",
     "minimal_duration_s",

@@ -50,7 +50,9 @@ def result_row(result: Any) -> dict[str, Any]:
         "iterations": st.get("total_iterations", st.get("iterations")),
         "solves": len(st.get("attempts", [])) or 1,
         "solve_time_s": st.get("total_solve_time", st.get("solve_time")),
-        "build_time_s": st.get("build_time"),
+        # the time to build the solver when this problem built it; 0 when it reused one
+        "build_time_s": st.get("build_time") if st.get("solver_built", True) else 0.0,
+        "solver_reused": not st.get("solver_built", True),
         "duration_s": tm.duration,
         "minimal_duration_s": tm.minimal_duration,
         "requested_duration_s": tm.requested_duration,

@@ -58,6 +58,8 @@ def _clean(x: Any) -> Any:
     if isinstance(x, list | tuple):
         return [_clean(v) for v in x]
     if isinstance(x, np.ndarray):
+        if x.dtype.kind == "f" and np.isfinite(x).all():
+            return x.tolist()  # Python floats already: no per-element pass (2 MB files)
         return _clean(x.tolist())
     if isinstance(x, np.bool_ | bool):
         return bool(x)
@@ -97,7 +99,7 @@ def to_dict(result: Result) -> dict[str, Any]:
             }
         )
     st = result.path.stats
-    run_keys = ("solve_time", "build_time", "warm_start_time", "total_solve_time")
+    run_keys = ("solve_time", "build_time", "warm_start_time", "total_solve_time", "solver_built")
     doc = {
         "format": FORMAT,
         "version": VERSION,
@@ -127,7 +129,7 @@ def to_dict(result: Result) -> dict[str, Any]:
         "solver": {
             k: v
             if k != "attempts"
-            else [{a: b for a, b in att.items() if a != "solve_time"} for att in v]
+            else [{a: b for a, b in att.items() if a not in run_keys} for att in v]
             for k, v in st.items()
             if k not in run_keys
         },

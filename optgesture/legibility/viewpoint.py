@@ -17,6 +17,7 @@ turned to face the audience's direction, with the object's up axis kept as uprig
 from __future__ import annotations
 
 import functools
+import hashlib
 from dataclasses import dataclass
 
 import numpy as np
@@ -118,8 +119,15 @@ def _references() -> dict[str, list[np.ndarray]]:
     return out
 
 
+_CACHE: dict[tuple, View] = {}
+CACHE_SIZE = 64
+
+
 def best_view(mesh: trimesh.Trimesh, toward: np.ndarray, exclude: str | None = None) -> View:
     """The most identifiable view of a mesh, turned towards a direction.
+
+    The search takes about 50 ms; its result is kept per process for the last 64 meshes and
+    directions (a batch or a tuning study solves the same object many times).
 
     Args:
         mesh: the object (object frame).
@@ -128,6 +136,22 @@ def best_view(mesh: trimesh.Trimesh, toward: np.ndarray, exclude: str | None = N
 
     """
     toward = np.asarray(toward, float) / np.linalg.norm(toward)
+    digest = hashlib.sha256(
+        np.ascontiguousarray(mesh.vertices, float).tobytes()
+        + np.ascontiguousarray(mesh.faces, np.int64).tobytes()
+    ).hexdigest()
+    key = (digest, toward.tobytes(), exclude)
+    if key not in _CACHE:
+        if len(_CACHE) >= CACHE_SIZE:
+            _CACHE.pop(next(iter(_CACHE)))
+        view = _best_view(mesh, toward, exclude)
+        for a in (view.direction, view.rotation):
+            a.flags.writeable = False  # shared by every caller
+        _CACHE[key] = view
+    return _CACHE[key]
+
+
+def _best_view(mesh: trimesh.Trimesh, toward: np.ndarray, exclude: str | None) -> View:
     pts, r = _points(mesh)
     refs = [img for name, imgs in _references().items() if name != exclude for img in imgs]
     cands = np.vstack([toward, _directions()])  # the unrotated object shows `toward`

@@ -242,6 +242,11 @@ def _cached(robot: Robot, structure: Structure, opts: tuple) -> Transcription:
     return build(robot, structure, dict(opts))
 
 
+def solvers_built() -> int:
+    """How many solvers this process has built so far (a reused one does not count)."""
+    return _cached.cache_info().misses
+
+
 def get_transcription(robot: Robot, structure: Structure, options: dict | None = None):
     """The NLP for a structure, built once and reused (an in-process cache of 32 solvers)."""
     return _cached(robot, structure, tuple(sorted((options or {}).items())))

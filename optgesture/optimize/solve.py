@@ -22,6 +22,7 @@ from optgesture.optimize.problem import (
     knot_map,
     pack_image,
     pack_parameters,
+    solvers_built,
 )
 from optgesture.robot.model import Robot
 from optgesture.spec.schema import OptimizationSpec
@@ -170,7 +171,9 @@ def optimize(
         "tol": settings.tolerance,
         "acceptable_tol": settings.acceptable_tolerance,
     }
+    builds = solvers_built()
     tr = get_transcription(robot, structure, options)
+    built = solvers_built() > builds  # else a solver built earlier was reused
     dmin = (
         robot.config.min_effector_distance
         if settings.min_effector_distance is None
@@ -222,6 +225,7 @@ def optimize(
         "iterations": int(st.get("iter_count", -1)),
         "solve_time": dt,
         "build_time": tr.build_time,
+        "solver_built": built,
         "jit": settings.jit,
         "jit_cached": tr.cached,
         "objective": float(sol["f"]),
