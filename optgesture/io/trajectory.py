@@ -24,8 +24,10 @@ Format ``optgesture.trajectory`` version 1, one JSON object:
   failure, why, key, from, to); ``spec`` is then the degraded spec
 - ``verification``: ``passed``, ``checks`` (name, passed, value, limit, detail), ``targets``
   (per goal errors), ``metrics``
-- ``run``: figures that vary from run to run (wall-clock times); everything else is
-  deterministic for a given spec and seed.
+- ``run``: figures that vary from run to run (wall-clock times, whether a built solver was
+  reused); everything else is deterministic for a given spec and seed.
+
+The file is indented one space per level, except the sampled arrays: one sample per line.
 """
 
 from __future__ import annotations
@@ -189,9 +191,25 @@ def _audience(result: Result) -> dict[str, Any]:
     }
 
 
+def _rows(values: list) -> str:
+    """A sampled array as JSON, one sample per line (the C encoder: 4x faster than indent)."""
+    enc = json.JSONEncoder(separators=(",", ":"), allow_nan=False).encode
+    return "[\n  " + ",\n  ".join(enc(v) for v in values) + "\n ]"
+
+
 def to_dict_text(result: Result) -> str:
-    """The trajectory document of a result, as the text of a trajectory file."""
-    return json.dumps(to_dict(result), indent=1, allow_nan=False) + "\n"
+    """The trajectory document of a result, as the text of a trajectory file.
+
+    Indented one space per level, except the sampled arrays (``times``, ``positions``,
+    ``velocities``, ``accelerations``): one sample per line, without spaces.
+    """
+    doc = to_dict(result)
+    sampled = ("times", *ARRAYS)
+    marks = {k: f"@@optgesture-{k}@@" for k in sampled}
+    text = json.dumps({k: marks.get(k, v) for k, v in doc.items()}, indent=1, allow_nan=False)
+    for k in sampled:
+        text = text.replace(json.dumps(marks[k]), _rows(doc[k]), 1)
+    return text + "\n"
 
 
 def write_trajectory(result: Result, path: str | Path) -> Path:
