@@ -475,9 +475,8 @@ def run(args: argparse.Namespace) -> None:
         )
     print(
         "  LocalPool.run starts a new pool (spawn) at each call: its start-up is paid per "
-        "batch, so it has no 2nd pass; the Dask client is kept for one (the same specs "
-        "renamed: DaskBackend's task keys are name + digest, and a key the cluster still holds "
-        "returns the earlier result without running)"
+        "batch, so it has no 2nd pass; the Dask client is kept for one (the same specs, "
+        "renamed; the check below flags any outcome returned without being computed again)"
     )
     if dask is not None and dask.stale:
         print(

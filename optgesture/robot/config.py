@@ -7,15 +7,14 @@ none), and where in front of the robot gestures are performed.
 
 from __future__ import annotations
 
-import site
-import sys
 from pathlib import Path
 from typing import Annotated, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
-from optgesture.errors import RobotConfigError, UnknownNameError
+from optgesture.errors import MissingExtraError, RobotConfigError, UnknownNameError
+from optgesture.robot.sources import Located, locate
 from optgesture.spec.load import read_yaml, validate_model
 
 ROBOTS_DIR = Path(__file__).resolve().parents[2] / "robots"
@@ -23,7 +22,6 @@ ROBOTS_DIR = Path(__file__).resolve().parents[2] / "robots"
 
 PositiveFloat = Annotated[float, Field(gt=0)]
 Vec3 = tuple[float, float, float]
-ERD_PREFIX = "example-robot-data:"
 
 
 class _Strict(BaseModel):
@@ -135,8 +133,9 @@ class RobotConfig(_Strict):
 
     Attributes:
         name: robot name.
-        urdf: a path (relative to the config file) or ``example-robot-data:<path>`` inside the
-            installed example-robot-data.
+        urdf: a path (relative to the config file), or ``<source>:<path>`` inside an
+            installed package: ``example-robot-data``, ``icub-models``, ``qibullet``
+            (:mod:`optgesture.robot.sources`).
         base_frame: the frame gestures and goals are expressed in.
         end_effectors: the hands, in the order of tuple columns.
         locked: values of joints that are not part of any arm [rad or m]; others at neutral.
@@ -177,31 +176,22 @@ class RobotConfig(_Strict):
         return effectors
 
 
-def example_robot_data_dir() -> Path:
-    """The ``robots/`` folder of the installed example-robot-data (the wheel's cmeel prefix)."""
-    roots = [*site.getsitepackages(), site.getusersitepackages(), *sys.path]
-    for root in roots:
-        p = Path(root) / "cmeel.prefix" / "share" / "example-robot-data"
-        if (p / "robots").is_dir():
-            return p
-    raise RobotConfigError(
-        "<example-robot-data>",
-        "urdf",
-        "example-robot-data is not installed (pip install example-robot-data)",
-    )
+def resolve_urdf(cfg: RobotConfig, source: Path | None) -> Located:
+    """Resolve the config's ``urdf`` entry (:mod:`optgesture.robot.sources`) to a file.
 
+    Raises:
+        RobotConfigError: the file does not exist, or its source package is not installed
+            (the message names the install command).
 
-def resolve_urdf(cfg: RobotConfig, source: Path | None) -> Path:
-    """Resolve the config's ``urdf`` entry to an existing file."""
-    if cfg.urdf.startswith(ERD_PREFIX):
-        path = example_robot_data_dir() / cfg.urdf[len(ERD_PREFIX) :]
-    else:
-        path = Path(cfg.urdf).expanduser()
-        if not path.is_absolute() and source is not None:
-            path = source.parent / path
-    if not path.is_file():
-        raise RobotConfigError(str(source or "<robot>"), "urdf", f"URDF not found: {path}")
-    return path
+    """
+    where = str(source or "<robot>")
+    try:
+        found = locate(cfg.urdf, source.parent if source is not None else None)
+    except MissingExtraError as exc:
+        raise RobotConfigError(where, "urdf", str(exc)) from None
+    if not found.path.is_file():
+        raise RobotConfigError(where, "urdf", f"URDF not found: {found.path}")
+    return found
 
 
 def bundled_robots() -> list[str]:

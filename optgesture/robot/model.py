@@ -43,6 +43,9 @@ class Robot:
         config: the validated robot config.
         config_path: the file the config came from.
         urdf_path: the URDF used.
+        package_dirs: folders where its ``package://`` mesh URIs resolve.
+        meshes: whether its mesh files are available; False: the config's capsule proxies
+            stand in for them in collisions and playback.
         full_model: the Pinocchio model of the whole URDF.
         model: the model reduced to the arm joints (others locked).
         joint_names: arm joints in the order of the angle vector.
@@ -63,6 +66,8 @@ class Robot:
     config: RobotConfig
     config_path: Path
     urdf_path: Path
+    package_dirs: tuple[str, ...]
+    meshes: bool
     full_model: pin.Model
     model: pin.Model
     joint_names: tuple[str, ...]
@@ -236,7 +241,8 @@ def _check_chain(cfg: RobotConfig, model: pin.Model, source: str) -> None:
 def build_robot(cfg: RobotConfig, config_path: Path) -> Robot:
     """Build a :class:`Robot` from a validated config."""
     source = str(config_path)
-    urdf = resolve_urdf(cfg, config_path)
+    found = resolve_urdf(cfg, config_path)
+    urdf = found.path
     try:
         full = pin.buildModelFromUrdf(str(urdf))
     except Exception as exc:  # noqa: BLE001 - Pinocchio raises plain RuntimeError/ValueError
@@ -295,6 +301,8 @@ def build_robot(cfg: RobotConfig, config_path: Path) -> Robot:
         config=cfg,
         config_path=config_path,
         urdf_path=urdf,
+        package_dirs=found.package_dirs,
+        meshes=found.meshes,
         full_model=full,
         model=model,
         joint_names=names,
@@ -316,14 +324,7 @@ def build_robot(cfg: RobotConfig, config_path: Path) -> Robot:
 
 def package_dirs(robot: Robot) -> list[str]:
     """Folders where ``package://`` mesh URIs of the robot's URDF are resolved."""
-    from optgesture.robot.config import example_robot_data_dir
-
-    dirs = [str(robot.urdf_path.parent)]
-    try:
-        dirs.append(str(example_robot_data_dir().parent))
-    except RobotConfigError:  # example-robot-data not installed: the URDF's folder only
-        pass
-    return dirs
+    return [str(robot.urdf_path.parent), *robot.package_dirs]
 
 
 @functools.lru_cache(maxsize=16)
