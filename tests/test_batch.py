@@ -249,3 +249,16 @@ def test_collect_and_run_a_sweep_in_process(tmp_path):
     ]
     got = [d["timing"]["phases"]["stroke"] for d in strokes]
     assert got == pytest.approx([4.0, 6.0], abs=0.02)
+
+
+def test_same_structure_reuses_the_solver_and_changes_nothing(tmp_path):
+    # two problems that differ only in parameters of the NLP (a weight, the centre)
+    a = _job("reuse_a", sampling__n=12)
+    b = _job("reuse_b", sampling__n=12, optimization__weights={"orientation": 20.0})
+    b.data["object"]["centre"] = [0.62, 0.01, 0.78]
+    b = make_job("reuse_b", b.data, b.source, PROBLEMS)
+    summary = run_batch([a, b], tmp_path, InProcess())
+    first, second = summary.rows
+    assert second["solver_reused"] is True and second["build_time_s"] == 0.0
+    alone = solve(b.loaded())  # the same result as a solve of its own
+    np.testing.assert_array_equal(_positions(tmp_path, "reuse_b"), alone.timed.positions)
