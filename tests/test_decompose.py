@@ -5,7 +5,7 @@ import pytest
 import trimesh
 
 from optgesture.collision import check_trajectory, collision_model
-from optgesture.collision.decompose import decompose, fit_capsule, hull_volume
+from optgesture.collision.decompose import decompose, fit_capsule, hull_volume, split_mesh
 from optgesture.collision.geometry import BODY, mesh_triangles, mesh_vertices
 from optgesture.errors import RobotConfigError
 from optgesture.robot.model import load_robot
@@ -80,6 +80,33 @@ def test_decompose_keeps_every_triangle_once():
     whole = decompose(box.vertices, box.faces, 8)  # convex: stays whole
     assert len(whole) == 1 and whole[0].tolist() == list(range(12))
     assert len(decompose(ell.vertices, ell.faces, 1)) == 1
+
+
+def test_decompositions_are_cached_on_disk(tmp_path, monkeypatch):
+    monkeypatch.setenv("OPTGESTURE_CACHE_DIR", str(tmp_path))
+    box = trimesh.creation.box((1.0, 1.0, 1.0))
+    ell = trimesh.util.concatenate([box, box.copy().apply_translation((1.0, 0.0, 0.0)),
+                                    box.copy().apply_translation((0.0, 1.0, 0.0))])  # fmt: skip
+    ell = ell.subdivide()
+    fresh = split_mesh(ell.vertices, ell.faces, 8)
+    first = decompose(ell.vertices, ell.faces, 8)
+    (entry,) = (tmp_path / "decompose").glob("*.npy")
+    calls = []
+    monkeypatch.setattr(
+        "optgesture.collision.decompose.split_mesh", lambda *a: calls.append(a) or fresh
+    )
+    again = decompose(ell.vertices, ell.faces, 8)  # from the file
+    assert calls == []
+    for a, b, c in zip(fresh, first, again, strict=True):
+        assert a.tolist() == b.tolist() == c.tolist()
+    decompose(ell.vertices, ell.faces, 4)  # another part count: another entry
+    assert calls and len(list((tmp_path / "decompose").glob("*.npy"))) == 2
+    entry.write_bytes(b"garbage")  # an unreadable entry is computed again
+    calls.clear()
+    assert [c.tolist() for c in decompose(ell.vertices, ell.faces, 8)] == [
+        c.tolist() for c in fresh
+    ]
+    assert len(calls) == 1
 
 
 @pytest.mark.parametrize("name", ["pr2", "baxter"])

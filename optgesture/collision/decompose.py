@@ -16,10 +16,18 @@ proxy (Coal's capsule distances need no support search over vertices) that conta
 
 from __future__ import annotations
 
+import hashlib
+import io
+import logging
 from dataclasses import dataclass
 
 import coal
 import numpy as np
+
+from optgesture.cache import cache_dir
+from optgesture.io.atomic import write_atomic
+
+log = logging.getLogger(__name__)
 
 MIN_GAIN = 0.005
 """A split must shrink the summed hull volume by this fraction of the link's hull volume."""
@@ -81,7 +89,41 @@ def _best_split(
                 cluster.split = (parts[0], parts[1], vols[0], vols[1])
 
 
+VERSION = 1  # of the algorithm: a change invalidates the cached decompositions
+
+
 def decompose(vertices: np.ndarray, triangles: np.ndarray, max_parts: int) -> list[np.ndarray]:
+    """:func:`split_mesh`, cached on disk by the mesh's content (``optgesture.cache``).
+
+    iCub's 21 body links take 12 s to split; every process of a batch would pay it again.
+    """
+    vertices = np.ascontiguousarray(vertices, dtype=float)
+    triangles = np.ascontiguousarray(triangles, dtype=np.int64)
+    h = hashlib.sha256(f"decompose v{VERSION} {max_parts}".encode())
+    h.update(vertices.tobytes())
+    h.update(triangles.tobytes())
+    path = cache_dir() / "decompose" / f"{h.hexdigest()[:24]}.npy"
+    try:
+        labels = np.load(path, allow_pickle=False)
+        if labels.shape == (len(triangles),):
+            return [np.flatnonzero(labels == k) for k in range(int(labels.max()) + 1)]
+    except (OSError, ValueError):
+        pass  # not cached yet, or unreadable: compute
+    parts = split_mesh(vertices, triangles, max_parts)
+    labels = np.empty(len(triangles), dtype=np.int32)
+    for k, faces in enumerate(parts):
+        labels[faces] = k
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        buf = io.BytesIO()
+        np.save(buf, labels, allow_pickle=False)
+        write_atomic(path, buf.getvalue())
+    except OSError as exc:  # a read-only home: work without the cache
+        log.debug("cannot cache a decomposition in %s: %s", path.parent, exc)
+    return parts
+
+
+def split_mesh(vertices: np.ndarray, triangles: np.ndarray, max_parts: int) -> list[np.ndarray]:
     """Split a mesh's triangles into at most ``max_parts`` clusters with tight hulls.
 
     Args:

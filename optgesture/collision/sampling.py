@@ -15,12 +15,12 @@ from __future__ import annotations
 import hashlib
 import json
 import logging
-import os
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from optgesture.cache import cache_dir
 from optgesture.collision.distance import PairDistances
 from optgesture.io.atomic import write_atomic
 
@@ -34,12 +34,6 @@ SEED = 0
 ALWAYS_FRACTION = 0.95
 NEVER_CLEARANCE = 0.02  # [m] beyond the margin
 BATCH = 250  # configurations per batch (bounds memory)
-
-
-def cache_dir() -> Path:
-    """The folder holding optgesture's caches."""
-    env = os.environ.get("OPTGESTURE_CACHE_DIR")
-    return Path(env) if env else Path.home() / ".cache" / "optgesture"
 
 
 def settings(robot: Robot) -> dict[str, Any]:

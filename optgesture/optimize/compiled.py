@@ -21,18 +21,13 @@ from pathlib import Path
 
 import casadi as ca
 
+from optgesture.cache import cache_dir
 from optgesture.errors import OptGestureError
 
 log = logging.getLogger(__name__)
 
 FLAGS = ("-O1", "-fPIC", "-shared")
 NAMES = ("og_nlp", "og_grad_f", "og_jac_g", "og_hess_l")
-
-
-def cache_dir() -> Path:
-    """The folder holding compiled NLPs."""
-    env = os.environ.get("OPTGESTURE_CACHE_DIR")
-    return Path(env) if env else Path.home() / ".cache" / "optgesture"
 
 
 def _compiler() -> str:
