@@ -54,3 +54,12 @@ viewer: [-1.5, 0.0, 0.25]        # [m] 1.2 m in front, at head height
 min_effector_distance: 0.05      # [m]
 collision:
   margin: 0.01
+  # the shoulder links sit in the chest's shell (the hull of its part penetrates them by 5.5 mm
+  # at rest); like the pairs of neighbouring links, they are not checked
+  disabled_pairs:
+    - [l_shoulder_1, chest]
+    - [l_shoulder_2, chest]
+    - [l_shoulder_3, chest]
+    - [r_shoulder_1, chest]
+    - [r_shoulder_2, chest]
+    - [r_shoulder_3, chest]

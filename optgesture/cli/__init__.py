@@ -277,5 +277,6 @@ if __name__ == "__main__":
 # the output commands register themselves on ``app``
 from optgesture.cli import batch as _batch  # noqa: E402, F401
 from optgesture.cli import outputs as _outputs  # noqa: E402, F401
+from optgesture.cli import robot as _robot  # noqa: E402, F401
 from optgesture.cli import say as _say  # noqa: E402, F401
 from optgesture.cli import tune as _tune  # noqa: E402, F401

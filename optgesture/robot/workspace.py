@@ -1,0 +1,229 @@
+"""Each arm's reachable workspace, sampled, and a gesture space where both hands reach.
+
+The workspace of a hand is sampled by forward kinematics at random arm angles (uniform within
+the limits, the other arms at rest), voxelized, and closed morphologically (random samples
+leave holes in a solid workspace). A *gesture space* is a ball, centred on the robot's sagittal
+plane in front of it, whose every surface point is reached with a margin by the hand on its
+side of the plane (points near the plane by either hand): the largest such ball, and among
+balls of that size the one closest to the hands at rest.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from optgesture.robot.model import Robot
+
+CELLS = 40  # voxels along the workspace's largest extent
+
+
+@dataclass(frozen=True)
+class Workspace:
+    """The sampled workspace of each hand, as occupancy grids.
+
+    Attributes:
+        origin: (3,) base-frame position of voxel (0, 0, 0)'s centre [m].
+        voxel: edge of a voxel [m].
+        reach: per hand, a boolean grid of the voxels its tool frame reaches (closed).
+        samples: per hand, (N, 3) the sampled tool positions [m].
+
+    """
+
+    origin: np.ndarray
+    voxel: float
+    reach: tuple[np.ndarray, ...]
+    samples: tuple[np.ndarray, ...]
+
+    def index(self, points: np.ndarray) -> np.ndarray:
+        """(k, 3) voxel indices of points (possibly outside the grid)."""
+        return np.floor((np.asarray(points) - self.origin) / self.voxel + 0.5).astype(int)
+
+    def reached(self, hand: int, points: np.ndarray, margin: float = 0.0) -> np.ndarray:
+        """(k,) whether each point lies in the hand's workspace, ``margin`` [m] inside it."""
+        grid = self.reach[hand]
+        if margin > 0:
+            r = int(np.ceil(margin / self.voxel))
+            grid = ndimage.binary_erosion(grid, _ball(r), border_value=0)
+        idx = self.index(points)
+        inside = np.all((idx >= 0) & (idx < np.array(grid.shape)), axis=1)
+        out = np.zeros(len(idx), dtype=bool)
+        out[inside] = grid[tuple(idx[inside].T)]
+        return out
+
+
+def _ball(r: int) -> np.ndarray:
+    g = np.arange(-r, r + 1)
+    return (g[:, None, None] ** 2 + g[None, :, None] ** 2 + g[None, None, :] ** 2) <= r * r
+
+
+def sample_workspace(robot: Robot, n: int = 40000, seed: int = 0) -> Workspace:
+    """Sample each hand's reachable positions (see the module's docstring).
+
+    The grid has :data:`CELLS` voxels along the sampled workspace's largest extent (PR2: 4.4
+    cm, iCub: 1.3 cm): finer grids leave holes that ``n`` random samples do not fill.
+
+    Args:
+        robot: the robot.
+        n: random configurations per arm.
+        seed: the random generator's seed.
+
+    """
+    rng = np.random.default_rng(seed)
+    lo = np.where(np.isfinite(robot.lower), robot.lower, -np.pi)
+    hi = np.where(np.isfinite(robot.upper), robot.upper, np.pi)
+    samples = []
+    for e in range(robot.n_effectors):
+        A = np.tile(robot.rest, (n, 1))
+        cols = list(robot.effector_joints[e])
+        A[:, cols] = rng.uniform(lo[cols], hi[cols], size=(n, len(cols)))
+        samples.append(robot.effector_positions(A)[:, e])
+    allp = np.vstack(samples)
+    voxel = float(np.max(allp.max(axis=0) - allp.min(axis=0))) / CELLS
+    origin = allp.min(axis=0) - 3 * voxel
+    shape = tuple(np.ceil((allp.max(axis=0) + 3 * voxel - origin) / voxel).astype(int) + 1)
+    grids = []
+    for pts in samples:
+        g = np.zeros(shape, dtype=bool)
+        idx = np.floor((pts - origin) / voxel + 0.5).astype(int)
+        g[tuple(idx.T)] = True
+        g = ndimage.binary_closing(g, _ball(1), iterations=2, border_value=0)
+        grids.append(ndimage.binary_fill_holes(g))
+    return Workspace(origin, voxel, tuple(grids), tuple(samples))
+
+
+def body_occupancy(robot: Robot, workspace: Workspace, margin: float) -> np.ndarray:
+    """The voxels within ``margin`` of the robot's body (links no arm moves), at rest.
+
+    Convex proxies are tested by their faces' half-spaces; other primitives by their bounding
+    spheres.
+    """
+    import pinocchio as pin
+    from scipy.spatial import ConvexHull
+
+    from optgesture.collision.geometry import BODY
+    from optgesture.collision.model import collision_model
+
+    geom = collision_model(robot).geometry
+    model, gm = robot.model, geom.hulls
+    data, gdata = model.createData(), gm.createData()
+    q = robot.q_from_angles(robot.rest)
+    pin.forwardKinematics(model, data, q)
+    pin.updateGeometryPlacements(model, data, gm, gdata)
+    pin.updateFramePlacements(model, data)
+    T_bw = data.oMf[robot.base_frame_id].inverse()
+    shape = workspace.reach[0].shape
+    idx = np.indices(shape).reshape(3, -1).T
+    centres = workspace.origin + idx * workspace.voxel
+    hit = np.zeros(len(centres), dtype=bool)
+    pad = margin + 0.5 * np.sqrt(3) * workspace.voxel  # a voxel touching the body counts
+    for g, obj in enumerate(gm.geometryObjects):
+        if geom.groups[g] != BODY:
+            continue
+        T = T_bw * gdata.oMg[g]
+        shp = obj.geometry
+        if hasattr(shp, "points") and hasattr(shp, "num_points"):
+            pts = np.array(shp.points(), float).reshape(-1, 3) @ T.rotation.T + T.translation
+            box = np.all((centres >= pts.min(0) - pad) & (centres <= pts.max(0) + pad), axis=1)
+            near = np.flatnonzero(box)  # only the voxels in the hull's padded box
+            eq = ConvexHull(pts).equations  # n . x + d <= 0 inside
+            hit[near] |= np.all(centres[near] @ eq[:, :3].T + eq[:, 3] <= pad, axis=1)
+        else:
+            c = T.act(geom.centres[g])
+            hit |= np.linalg.norm(centres - c, axis=1) <= geom.radii[g] + pad
+    return hit.reshape(shape)
+
+
+def _sphere_points(n: int = 200) -> np.ndarray:
+    """Evenly spread unit vectors (a Fibonacci sphere)."""
+    k = np.arange(n) + 0.5
+    phi = np.arccos(1 - 2 * k / n)
+    theta = np.pi * (1 + 5**0.5) * k
+    return np.stack([np.cos(theta) * np.sin(phi), np.sin(theta) * np.sin(phi), np.cos(phi)], 1)
+
+
+@dataclass(frozen=True)
+class GestureSpace:
+    """A proposed gesture space: centre [m], size (diameter) [m], and the margin used [m]."""
+
+    centre: np.ndarray
+    size: float
+    margin: float
+
+
+def _sides(robot: Robot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The sagittal plane (point, unit normal) and each hand's side of it at rest (+-1)."""
+    sag = robot.config.sagittal
+    normal = np.asarray(sag.normal, float) / np.linalg.norm(sag.normal)
+    point = np.asarray(sag.point, float)
+    rest = robot.effector_positions(robot.rest[None])[0]
+    return point, normal, np.sign((rest - point) @ normal)
+
+
+def _eroded(robot: Robot, workspace: Workspace, margin: float) -> Workspace:
+    """The workspace ``margin`` inside its boundary and away from the body."""
+    body = body_occupancy(robot, workspace, margin)
+    r = max(1, int(np.ceil(margin / workspace.voxel)))
+    grids = [ndimage.binary_erosion(g, _ball(r), border_value=0) & ~body for g in workspace.reach]
+    return Workspace(workspace.origin, workspace.voxel, tuple(grids), workspace.samples)
+
+
+def _traced(robot: Robot, eroded: Workspace, centre: np.ndarray, radius: float) -> bool:
+    """Whether every point of the sphere is reached by the hand on its side (see module)."""
+    point, normal, side = _sides(robot)
+    pts = centre + radius * _UNITS
+    s = (pts - point) @ normal
+    if robot.n_effectors == 1:
+        return bool(eroded.reached(0, pts).all())
+    near = np.abs(s) <= radius / 4
+    by = [eroded.reached(e, pts) for e in range(robot.n_effectors)]
+    for e in range(robot.n_effectors):
+        mine = (np.sign(s) == side[e]) & ~near
+        if not by[e][mine].all():
+            return False
+    return bool(np.logical_or.reduce(by)[near].all())
+
+
+_UNITS = _sphere_points()
+
+
+def traces(
+    robot: Robot, workspace: Workspace, centre: np.ndarray, radius: float, margin: float = 0.02
+) -> bool:
+    """Whether both hands trace a ball of ``radius`` [m] at ``centre`` with ``margin`` [m]."""
+    return _traced(robot, _eroded(robot, workspace, margin), np.asarray(centre, float), radius)
+
+
+def propose_gesture_space(
+    robot: Robot, workspace: Workspace, margin: float = 0.02, min_size: float = 0.04
+) -> GestureSpace | None:
+    """The largest ball both hands trace with ``margin`` to spare (None: none of ``min_size``).
+
+    Centres are tried on the sagittal plane over the voxels either hand reaches; the radius is
+    found by bisection (to 2.5 mm); ties go to the centre closest to the hands at rest.
+    """
+    point, normal, _ = _sides(robot)
+    eroded = _eroded(robot, workspace, margin)
+    either = np.argwhere(np.logical_or.reduce(eroded.reach))
+    if len(either) == 0:
+        return None
+    cands = eroded.origin + either * eroded.voxel
+    cands = cands - np.outer((cands - point) @ normal, normal)
+    cands = np.unique(np.round(cands / eroded.voxel).astype(int), axis=0) * eroded.voxel
+    mid = robot.effector_positions(robot.rest[None])[0].mean(axis=0)
+    best: tuple[float, float, np.ndarray] | None = None
+    for c in cands:
+        if not _traced(robot, eroded, c, min_size / 2):
+            continue
+        lo, hi = min_size / 2, 0.6
+        while hi - lo > 0.0025:
+            m = 0.5 * (lo + hi)
+            lo, hi = (m, hi) if _traced(robot, eroded, c, m) else (lo, m)
+        key = (round(lo, 3), -float(np.linalg.norm(c - mid)))
+        if best is None or key > (best[0], best[1]):
+            best = (key[0], key[1], c)
+    if best is None:
+        return None
+    return GestureSpace(best[2], 2 * best[0], margin)

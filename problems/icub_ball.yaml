@@ -1,0 +1,18 @@
+# iCub traces a ball in front of its chest with both hands (the reference problem, scaled to
+# iCub's gesture space: iCub is 1.04 m tall, its hands reach about 0.3 m in front of the waist).
+name: icub_ball
+robot: icub
+object:
+  primitive: sphere
+  size: 0.14                 # [m] diameter
+  centre: [-0.28, 0.0, 0.08]  # [m] in front of the chest (iCub's front is -x)
+sampling:
+  mode: surface
+  n: 32
+  seed: 0
+optimization:
+  weights:
+    position: 1.0e5
+    orientation: 10.0
+verify:
+  position_mm: 5.0
