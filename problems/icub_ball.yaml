@@ -4,13 +4,14 @@ name: icub_ball
 robot: icub
 object:
   primitive: sphere
-  size: 0.14                 # [m] diameter
-  centre: [-0.28, 0.0, 0.08]  # [m] in front of the chest (iCub's front is -x)
+  size: 0.10                 # [m] diameter
+  centre: [-0.28, 0.0, 0.12]  # [m] in front of the chest (iCub faces -x)
 sampling:
   mode: surface
   n: 32
   seed: 0
 optimization:
+  phase_knots: 2             # the hands pass close in the retraction: more knots to keep them apart
   weights:
     position: 1.0e5
     orientation: 10.0

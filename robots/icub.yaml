@@ -10,12 +10,12 @@ end_effectors:
     frame: l_hand_dh_frame
     joints: [l_shoulder_pitch, l_shoulder_roll, l_shoulder_yaw, l_elbow,
              l_wrist_prosup, l_wrist_pitch, l_wrist_yaw]
-    approach_axis: [1, 0, 0]     # along the fingers
+    approach_axis: [0, 0, -1]    # out of the palm (the fingers extend 10 cm along +x)
   - name: right
     frame: r_hand_dh_frame
     joints: [r_shoulder_pitch, r_shoulder_roll, r_shoulder_yaw, r_elbow,
              r_wrist_prosup, r_wrist_pitch, r_wrist_yaw]
-    approach_axis: [1, 0, 0]
+    approach_axis: [0, 0, 1]     # out of the palm (the frames are mirrored)
 rest:                            # [rad] iCub's "home": forearms forward, hands 0.30 m in front
   l_shoulder_pitch: -0.52
   l_shoulder_roll: 0.52
@@ -45,8 +45,8 @@ limits:
     r_wrist_yaw: 1.5
   default_acceleration: 3.0
 gesture_space:
-  centre: [-0.28, 0.0, 0.08]     # [m] in front of the chest
-  size: 0.14                     # [m]
+  centre: [-0.28, 0.0, 0.12]     # [m] in front of the chest (`optgesture robot check`)
+  size: 0.10                     # [m] both hands reach a 0.104 m ball with 20 mm to spare
 sagittal:
   point: [0, 0, 0]
   normal: [0, -1, 0]             # the robot's left is -y
