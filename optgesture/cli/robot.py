@@ -26,7 +26,7 @@ def check(
     config: Annotated[str, typer.Argument(help="A robot config (robots/X.yaml) or a name.")],
     samples: Annotated[
         int, typer.Option("--samples", help="Random configurations per arm.", min=1000)
-    ] = 40000,
+    ] = 100000,
     margin: Annotated[
         float, typer.Option("--margin", help="Reach margin of the gesture space [m].", min=0)
     ] = 0.02,

@@ -20,6 +20,7 @@ import numpy as np
 import pinocchio as pin
 
 from optgesture.collision.decompose import decompose, fit_capsule, hull_volume
+from optgesture.collision.proxies import proxy_geometry
 from optgesture.errors import RobotConfigError, UnknownNameError
 from optgesture.robot.model import package_dirs
 
@@ -47,7 +48,8 @@ class Geometry:
         joints: per geometry object, its parent joint in the reduced model.
         centres: (G, 3) bounding sphere centres in the parent joint's frame [m].
         radii: (G,) bounding sphere radii [m].
-        kind: "collision" or "visual" (the URDF geometry used).
+        kind: "collision" or "visual" (the URDF geometry used), or "proxies" (the config's
+            capsules, when the meshes are not installed).
 
     """
 
@@ -95,8 +97,13 @@ def _bounding_sphere(shape: coal.CollisionGeometry) -> tuple[np.ndarray, float]:
 
 
 def _load(robot: Robot, source: str) -> tuple[pin.GeometryModel, str]:
-    """The URDF's collision geometry, or its visual geometry when allowed and needed."""
+    """The URDF's collision geometry (or visual geometry, when allowed and needed).
+
+    When the robot's meshes are not installed, the config's capsule proxies instead.
+    """
     cfg = robot.config.collision
+    if not robot.meshes:
+        return proxy_geometry(robot, source), "proxies"
     urdf, dirs = str(robot.urdf_path), package_dirs(robot)
     try:
         geom = pin.buildGeomFromUrdf(

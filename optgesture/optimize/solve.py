@@ -180,9 +180,9 @@ def optimize(
         else settings.min_effector_distance
     )
     dmin += settings.separation_margin
-    p = pack_parameters(
-        tr, goals.positions, _targets(goals, mode), settings.weights.model_dump(), robot.rest, dmin
-    )
+    weights = settings.weights.model_dump()
+    weights["orientation"] *= robot.config.orientation_scale  # softer for 5-DoF arms
+    p = pack_parameters(tr, goals.positions, _targets(goals, mode), weights, robot.rest, dmin)
     if initial is not None:
         X0, t_ws, how = np.asarray(initial, float), 0.0, "given"
     else:

@@ -101,7 +101,7 @@ def _collisions(robot: Robot, check: RobotCheck) -> None:
         check.notes.append("the URDF has no collision geometry: the visual meshes are used")
 
 
-def check_robot(path: str | Path, samples: int = 40000, margin: float = 0.02) -> RobotCheck:
+def check_robot(path: str | Path, samples: int = 100000, margin: float = 0.02) -> RobotCheck:
     """Check a robot config (see the module's docstring).
 
     Args:

@@ -11,7 +11,7 @@ from pathlib import Path
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_validator
+from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 
 from optgesture.errors import MissingExtraError, RobotConfigError, UnknownNameError
 from optgesture.robot.sources import Located, locate
@@ -98,6 +98,34 @@ class SagittalConfig(_Strict):
     normal: Vec3 = (0.0, 1.0, 0.0)
 
 
+class ProxyConfig(_Strict):
+    """A capsule standing in for a link's meshes (when they are not installed).
+
+    Attributes:
+        link: the link it belongs to (it moves with it).
+        radius: the capsule's radius [m].
+        start: one end of its axis, in the link's frame [m].
+        end: the other end, in the link's frame [m]; or
+        to: a frame whose origin is the other end (a child link's origin is fixed in its
+            parent's frame, whatever the joint between them does).
+
+    Without ``end`` or ``to`` the proxy is a sphere around ``start``.
+
+    """
+
+    link: str
+    radius: PositiveFloat
+    start: Vec3 = (0.0, 0.0, 0.0)
+    end: Vec3 | None = None
+    to: str | None = None
+
+    @model_validator(mode="after")
+    def _one_end(self) -> ProxyConfig:
+        if self.end is not None and self.to is not None:
+            raise ValueError("give end or to, not both")
+        return self
+
+
 class CollisionConfig(_Strict):
     """Self-collision checking of the arms (see :mod:`optgesture.collision`).
 
@@ -116,6 +144,8 @@ class CollisionConfig(_Strict):
             plain convex hull).
         capsules: arm links whose convex proxy is a fitted capsule instead of the hull, or
             "auto" (where the capsule is at most 1.5x the hull's volume).
+        proxies: capsules (radii, ends) that stand in for the meshes when the robot's meshes
+            are not installed (Pepper and NAO without SoftBank's meshes); playback draws them.
 
     """
 
@@ -126,6 +156,7 @@ class CollisionConfig(_Strict):
     use_visual: bool = False
     body_parts: Annotated[int, Field(ge=1, le=64)] = 8
     capsules: list[str] | Literal["auto"] = []
+    proxies: list[ProxyConfig] = []
 
 
 class RobotConfig(_Strict):
@@ -147,6 +178,9 @@ class RobotConfig(_Strict):
         collision: self-collision checking (safety margin, pairs to check).
         viewer: default viewer eye position, base frame [m]; default 1.5 m in front of the
             gesture space's centre, at its height.
+        orientation_scale: factor on every spec's orientation weight for this robot: arms with
+            fewer than 6 joints (Pepper's and NAO's have 5) cannot reach every orientation, so
+            the orientation term is softer; the position term is what verification judges.
 
     """
 
@@ -162,6 +196,7 @@ class RobotConfig(_Strict):
     min_effector_distance: Annotated[float, Field(ge=0)] = 0.08
     collision: CollisionConfig = CollisionConfig()
     viewer: tuple[float, float, float] | None = None
+    orientation_scale: Annotated[float, Field(ge=0)] = 1.0
 
     @field_validator("end_effectors")
     @classmethod

@@ -2,16 +2,18 @@
 
 The workspace of a hand is sampled by forward kinematics at random arm angles (uniform within
 the limits, the other arms at rest), voxelized, and closed morphologically (random samples
-leave holes in a solid workspace). A *gesture space* is a ball, centred on the robot's sagittal
-plane in front of it, whose every surface point is reached with a margin by the hand on its
-side of the plane (points near the plane by either hand): the largest such ball, and among
-balls of that size the one closest to the hands at rest.
+leave holes in a solid workspace), less the voxels within the margin of the body. A *gesture
+space* is a ball, centred on the robot's sagittal plane, whose surface points are reached with
+the margin by the hand on their side of the plane, except those closer to the plane than half
+the minimum hand distance (no solve reaches those exactly: the hands would meet): the largest
+such ball, and among balls of that size the one closest to the hands at rest.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+import coal
 import numpy as np
 from scipy import ndimage
 
@@ -59,7 +61,7 @@ def _ball(r: int) -> np.ndarray:
     return (g[:, None, None] ** 2 + g[None, :, None] ** 2 + g[None, None, :] ** 2) <= r * r
 
 
-def sample_workspace(robot: Robot, n: int = 40000, seed: int = 0) -> Workspace:
+def sample_workspace(robot: Robot, n: int = 100000, seed: int = 0) -> Workspace:
     """Sample each hand's reachable positions (see the module's docstring).
 
     The grid has :data:`CELLS` voxels along the sampled workspace's largest extent (PR2: 4.4
@@ -130,7 +132,14 @@ def body_occupancy(robot: Robot, workspace: Workspace, margin: float) -> np.ndar
             near = np.flatnonzero(box)  # only the voxels in the hull's padded box
             eq = ConvexHull(pts).equations  # n . x + d <= 0 inside
             hit[near] |= np.all(centres[near] @ eq[:, :3].T + eq[:, 3] <= pad, axis=1)
-        else:
+        elif isinstance(shp, coal.Capsule | coal.Sphere):  # the proxies: exact
+            half = float(shp.halfLength) if isinstance(shp, coal.Capsule) else 0.0
+            a, b = T.act(np.array([0, 0, -half])), T.act(np.array([0, 0, half]))
+            ab = b - a
+            t = np.clip((centres - a) @ ab / max(float(ab @ ab), 1e-12), 0.0, 1.0)
+            gap = np.linalg.norm(centres - (a + t[:, None] * ab), axis=1)
+            hit |= gap <= float(shp.radius) + pad
+        else:  # other primitives: their bounding spheres
             c = T.act(geom.centres[g])
             hit |= np.linalg.norm(centres - c, axis=1) <= geom.radii[g] + pad
     return hit.reshape(shape)
@@ -177,13 +186,13 @@ def _traced(robot: Robot, eroded: Workspace, centre: np.ndarray, radius: float) 
     s = (pts - point) @ normal
     if robot.n_effectors == 1:
         return bool(eroded.reached(0, pts).all())
-    near = np.abs(s) <= radius / 4
-    by = [eroded.reached(e, pts) for e in range(robot.n_effectors)]
+    # the band the hands cannot both enter: its targets are constrained by the separation
+    band = 0.5 * robot.config.min_effector_distance
     for e in range(robot.n_effectors):
-        mine = (np.sign(s) == side[e]) & ~near
-        if not by[e][mine].all():
+        mine = (side[e] * s) > band
+        if not eroded.reached(e, pts[mine]).all():
             return False
-    return bool(np.logical_or.reduce(by)[near].all())
+    return True
 
 
 _UNITS = _sphere_points()

@@ -51,8 +51,15 @@ def new_visualizer(title: str = "optgesture") -> Any:
 
 
 def _visual_model(robot: Any) -> tuple[pin.Model, pin.GeometryModel]:
-    """The full URDF model and its visual geometry (meshes resolved in example-robot-data)."""
+    """The full URDF model and its visual geometry.
+
+    The URDF's meshes, or the config's capsule proxies when they are not installed (Pepper).
+    """
     model = robot.full_model
+    if not robot.meshes:
+        from optgesture.collision.proxies import proxy_geometry
+
+        return model, proxy_geometry(robot, str(robot.config_path), model)
     geom = pin.buildGeomFromUrdf(
         model, str(robot.urdf_path), pin.GeometryType.VISUAL, package_dirs=package_dirs(robot)
     )
