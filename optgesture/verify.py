@@ -313,5 +313,8 @@ def verify_collisions(
             f"{worst.pair[0]} / {worst.pair[1]} ({worst.group}) from {worst.start:.2f} to "
             f"{worst.end:.2f} s"
         )
+    if not robot.meshes:  # the config's capsules stood in for meshes that are not installed
+        detail += " (capsule proxies: the robot's meshes are not installed)"
+    metrics["collision_geometry"] = "mesh" if robot.meshes else "proxies"
     value = rep.min_distance if np.isfinite(rep.min_distance) else 0.0
     return Check("collisions", rep.passed, float(value), 0.0, detail), metrics

@@ -4,6 +4,7 @@ The checks here read the trajectory file back and recompute what they assert on 
 Pinocchio directly, independently of ``optgesture.verify``.
 """
 
+import importlib.util
 import json
 
 import numpy as np
@@ -13,12 +14,24 @@ import pytest
 import optgesture
 from optgesture.io.trajectory import read_trajectory
 
-from .utils import PROBLEMS
+from .utils import CI, PROBLEMS
 
 SPECS = sorted(PROBLEMS.glob("*.yaml"))
+SOFTBANK = ("pepper_", "nao_")  # need the softbank extra (qibullet); CI installs it
+HAVE_QIBULLET = importlib.util.find_spec("qibullet") is not None
+PARAMS = [
+    pytest.param(
+        p,
+        marks=pytest.mark.skipif(
+            p.stem.startswith(SOFTBANK) and not HAVE_QIBULLET and not CI,
+            reason='needs the softbank extra: pip install -e ".[softbank]"',
+        ),
+    )
+    for p in SPECS
+]
 
 
-@pytest.fixture(scope="module", params=SPECS, ids=[p.stem for p in SPECS])
+@pytest.fixture(scope="module", params=PARAMS, ids=[p.stem for p in SPECS])
 def solved(request, tmp_path_factory):
     result = optgesture.solve(request.param)
     path = tmp_path_factory.mktemp(request.param.stem) / "trajectory.json"
@@ -31,6 +44,21 @@ def test_there_are_problems():
     assert {"pr2_ball", "pr2_box_outline", "baxter_cylinder", "pr2_small_ball", "pr2_torus"} <= (
         names
     )
+
+
+def test_social_robots_are_there():
+    names = {p.stem for p in SPECS}
+    assert {"icub_ball", "pepper_ball", "nao_box_outline"} <= names
+
+
+def test_collision_geometry_is_reported(solved):
+    result, doc = solved
+    meshes = result.robot.meshes
+    assert doc["robot"]["meshes"] is meshes
+    assert doc["verification"]["metrics"]["collision_geometry"] == ("mesh" if meshes else "proxies")
+    if result.robot.name in ("pepper", "nao") and not meshes:  # SoftBank's meshes not installed
+        (check,) = [c for c in result.report.checks if c.name == "collisions"]
+        assert "capsule proxies" in check.detail
 
 
 def test_verified(solved):

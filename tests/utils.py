@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import textwrap
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -363,3 +364,7 @@ def write_robot_config(tmp_path: Path, edit, base: str = "pr2") -> Path:
     p = tmp_path / "robot.yaml"
     p.write_text(yaml.safe_dump(cfg))
     return p
+
+
+CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
+"""Under CI, optional parts (browser, softbank extra) must be there: their tests fail, not skip."""

@@ -70,13 +70,13 @@ def check(
             f"(the largest ball both hands trace with {1e3 * margin:.0f} mm to spare)",
         )
     _cli.out.print(table)
-    if res.excluded:
-        ex = Table(title=f"excluded collision pairs ({len(res.excluded)})")
-        for col in ("link", "link", "why"):
-            ex.add_column(col)
-        for a, b, why in res.excluded:
-            ex.add_row(a, b, escape(why))
-        _cli.out.print(ex)
+    groups: dict[str, list[str]] = {}
+    for a, b, why in res.excluded:
+        groups.setdefault(why.split(":")[0], []).append(f"{a}/{b}")
+    counts = ", ".join(f"{k} {len(v)}" for k, v in groups.items())
+    _cli.out.print(f"excluded collision pairs: {len(res.excluded)} ({counts})", highlight=False)
+    for reason, pairs in groups.items():
+        _cli.out.print(f"  {reason}: {escape(', '.join(pairs))}", highlight=False, soft_wrap=True)
     for note in res.notes:
         _cli.out.print(f"note: {escape(note)}", highlight=False)
     for problem in res.problems:

@@ -168,7 +168,7 @@ def _capsule_links(robot: Robot, arm_links: set[str], source: str) -> set[str] |
         return "auto"
     for i, link in enumerate(wanted):
         if link not in arm_links:
-            err = UnknownNameError("arm link", link, f"robot {robot.name} has", sorted(arm_links))
+            err = UnknownNameError("arm link", link, f"robot {robot.name}", sorted(arm_links))
             raise RobotConfigError(source, f"collision.capsules[{i}]", str(err))
     return set(wanted)
 

@@ -61,7 +61,7 @@ def proxy_geometry(robot: Robot, source: str, model: pin.Model | None = None) ->
         key = f"collision.proxies[{i}]"
         for name, k in ((p.link, "link"), (p.to, "to")):
             if name is not None and not model.existFrame(name):
-                err = UnknownNameError("link", name, f"robot {robot.name} has", frames)
+                err = UnknownNameError("link", name, f"robot {robot.name}", frames)
                 raise RobotConfigError(source, f"{key}.{k}", str(err))
         fid = model.getFrameId(p.link)
         frame = model.frames[fid]

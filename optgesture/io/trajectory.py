@@ -3,7 +3,9 @@
 Format ``optgesture.trajectory`` version 1, one JSON object:
 
 - ``format``, ``version``, ``name``, ``verified`` (bool), ``generator`` (optgesture version)
-- ``robot``: ``name``, ``config`` (path), ``urdf`` (path), ``base_frame``
+- ``robot``: ``name``, ``config`` (path), ``urdf`` (path), ``base_frame``, ``meshes`` (false:
+  the robot's meshes are not installed and collisions and playback used the config's capsule
+  proxies; see ``verification.metrics.collision_geometry``)
 - ``joint_names`` (nv), ``continuous`` (nv bools)
 - ``times`` (T) [s]; ``positions``, ``velocities``, ``accelerations`` (T x nv) [rad, rad/s,
   rad/s^2], sampled uniformly at ``timing.rate`` [Hz]
@@ -95,7 +97,7 @@ def to_dict(result: Result) -> dict[str, Any]:
         effectors.append(
             {
                 "name": ee.name,
-                "frame": ee.frame,
+                "frame": ee.tool_frame,
                 "approach_axis": ee.approach_axis,
                 "targets": targets,
             }
@@ -113,6 +115,7 @@ def to_dict(result: Result) -> dict[str, Any]:
             "config": str(r.config_path),
             "urdf": str(r.urdf_path),
             "base_frame": r.config.base_frame,
+            "meshes": r.meshes,
         },
         "joint_names": list(r.joint_names),
         "continuous": r.continuous,

@@ -36,6 +36,8 @@ class EndEffectorConfig(_Strict):
         frame: the URDF frame of the tool.
         joints: the arm joints that move it, from the shoulder outwards.
         approach_axis: unit axis in the tool frame that points into the traced surface.
+        offset: where the tool point is in ``frame`` [m], when the URDF has no frame there
+            (Talos: between the fingertips, 12 cm from the gripper's base frame).
 
     """
 
@@ -43,6 +45,12 @@ class EndEffectorConfig(_Strict):
     frame: str
     joints: list[str] = Field(min_length=1)
     approach_axis: Vec3 = (1.0, 0.0, 0.0)
+    offset: Vec3 = (0.0, 0.0, 0.0)
+
+    @property
+    def tool_frame(self) -> str:
+        """The frame that traces: ``frame``, or a frame added at ``offset`` from it."""
+        return self.frame if self.offset == (0.0, 0.0, 0.0) else f"{self.frame}:{self.name}_tool"
 
     @field_validator("approach_axis")
     @classmethod

@@ -249,6 +249,12 @@ def build_robot(cfg: RobotConfig, config_path: Path) -> Robot:
         raise RobotConfigError(source, "urdf", f"cannot parse URDF {urdf}: {exc}") from None
     _check_names(cfg, full, source)
     _check_chain(cfg, full, source)
+    for ee in cfg.end_effectors:  # tool points the URDF has no frame for
+        if ee.tool_frame != ee.frame:
+            parent = full.getFrameId(ee.frame)
+            f = full.frames[parent]
+            place = f.placement * pin.SE3(np.eye(3), np.asarray(ee.offset, float))
+            full.addFrame(pin.Frame(ee.tool_frame, f.parentJoint, parent, place, pin.OP_FRAME))
 
     arm = {j for ee in cfg.end_effectors for j in ee.joints}
     q_ref = pin.neutral(full)
@@ -312,8 +318,8 @@ def build_robot(cfg: RobotConfig, config_path: Path) -> Robot:
         velocity_limits=vel * lim.velocity_scale,
         acceleration_limits=acc * lim.acceleration_scale,
         rest=rest,
-        effector_frames=tuple(ee.frame for ee in cfg.end_effectors),
-        effector_frame_ids=tuple(model.getFrameId(ee.frame) for ee in cfg.end_effectors),
+        effector_frames=tuple(ee.tool_frame for ee in cfg.end_effectors),
+        effector_frame_ids=tuple(model.getFrameId(ee.tool_frame) for ee in cfg.end_effectors),
         effector_joints=ee_joints,
         approach_axes=np.array([ee.approach_axis for ee in cfg.end_effectors]),
         base_frame_id=model.getFrameId(cfg.base_frame),

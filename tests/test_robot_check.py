@@ -1,0 +1,118 @@
+"""``optgesture robot check``: limits, geometry, workspaces and the proposed gesture space."""
+
+import re
+
+import numpy as np
+import pytest
+import yaml
+from rich.console import Console
+from typer.testing import CliRunner
+
+from optgesture import cli
+from optgesture.cli import app
+from optgesture.optimize.ik import solve_ik
+from optgesture.robot.check import check_robot
+from optgesture.robot.config import ROBOTS_DIR
+from optgesture.robot.workspace import _UNITS, _sides
+from tests.utils import DATA, is_one_line
+
+TALOS = DATA / "robots" / "talos.yaml"
+ANSI = re.compile(r"\x1b\[[0-9;?]*[a-zA-Z]")
+
+
+@pytest.fixture(scope="module")
+def pr2():
+    return check_robot("pr2", samples=60000)
+
+
+def test_pr2_is_ready(pr2):
+    assert pr2.passed, pr2.problems
+    assert pr2.configured_reached
+    assert pr2.geometry == "collision" and pr2.active_pairs > 100
+    reasons = {why.split(":")[0] for _, _, why in pr2.excluded}
+    assert reasons <= {"adjacent", "always", "never", "config"} and "never" in reasons
+    assert pr2.proposed is not None and pr2.proposed.size > 0.3  # the configured one fits
+
+
+def test_the_proposed_space_is_reached_by_inverse_kinematics(pr2):
+    """Independent of the sampled grid: IK reaches the ball's points on each hand's side."""
+    robot, gs = pr2.robot, pr2.proposed
+    point, normal, side = _sides(robot)
+    band = 0.5 * robot.config.min_effector_distance
+    pts = gs.centre + 0.5 * gs.size * _UNITS
+    s = (pts - point) @ normal
+    rng = np.random.default_rng(0)
+    left = pts[side[0] * s > band]
+    right = pts[side[1] * s > band]
+    k = 12
+    goals = np.stack(
+        [
+            left[rng.choice(len(left), k, replace=False)],
+            right[rng.choice(len(right), k, replace=False)],
+        ],
+        axis=1,
+    )
+    ik = solve_ik(robot, goals, None, max_iterations=200)
+    assert ik.position_error.max() < 0.005, ik.position_error.max()
+
+
+def test_placeholder_velocity_limits_are_problems(tmp_path):
+    data = yaml.safe_load((ROBOTS_DIR / "icub.yaml").read_text())
+    del data["limits"]["velocity"]  # iCub's URDF says 50000 rad/s
+    path = tmp_path / "icub_raw.yaml"
+    path.write_text(yaml.safe_dump(data))
+    res = check_robot(path, samples=20000)
+    flagged = [p for p in res.problems if "placeholder" in p]
+    assert len(flagged) == 14
+    assert "set limits.velocity.l_shoulder_pitch [rad/s]" in flagged[0]
+    assert not res.passed
+
+
+def test_a_urdf_nobody_configured():
+    """The README's walkthrough: Talos from example-robot-data with a first-guess config."""
+    res = check_robot(TALOS, samples=40000)
+    assert res.passed, res.problems
+    assert res.proposed is not None and res.proposed.size > 0.3
+    assert abs(res.proposed.centre[1]) < 1e-9  # on the sagittal plane
+
+
+@pytest.fixture
+def plain(monkeypatch):
+    monkeypatch.setattr(cli, "out", Console(force_terminal=False, no_color=True, width=200))
+    monkeypatch.setattr(cli, "err", Console(stderr=True, force_terminal=False, no_color=True))
+
+
+def _invoke(*args):
+    result = CliRunner().invoke(app, ["robot", "check", *map(str, args)])
+    assert "Traceback" not in result.output
+    return result
+
+
+def test_cli_exit_codes(plain, tmp_path):
+    ok = _invoke("pr2", "--samples", "20000")
+    assert ok.exit_code == 0, ok.output
+    assert "ok: pr2 is ready to gesture" in ok.stdout
+    assert "excluded collision pairs:" in ok.stdout and "proposed" in ok.stdout
+    data = yaml.safe_load((ROBOTS_DIR / "icub.yaml").read_text())
+    data["gesture_space"] = {"centre": [0.5, 0.0, 0.1], "size": 0.2}  # behind iCub
+    bad = tmp_path / "icub_behind.yaml"
+    bad.write_text(yaml.safe_dump(data))
+    res = _invoke(bad, "--samples", "20000")
+    assert res.exit_code == 1, res.output
+    assert "problem: gesture_space (centre [0.5, 0.0, 0.1], size 0.2 m) is not reached" in (
+        res.stdout
+    )
+    for args, words in [
+        ([tmp_path / "none.yaml"], "robot config file not found"),
+        (["no_such_robot"], "unknown robot 'no_such_robot'"),
+    ]:
+        res = _invoke(*args)
+        assert res.exit_code == 2, res.output
+        line = ANSI.sub("", res.stderr).strip()
+        assert is_one_line(line) and line.startswith("error: ") and words in line, line
+    data["end_effectors"][0]["frame"] = "l_palm"
+    wrong = tmp_path / "icub_frame.yaml"
+    wrong.write_text(yaml.safe_dump(data))
+    res = _invoke(wrong)
+    line = ANSI.sub("", res.stderr).strip()
+    assert res.exit_code == 2 and "end_effectors[0].frame: unknown frame 'l_palm'" in line
