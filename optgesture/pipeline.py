@@ -74,7 +74,9 @@ class Result:
         audience: the viewers.
         schedule: the phases and sync points (times in the trajectory).
         degradation: the degradation steps taken, in order (``optgesture.degrade``): step,
-            failure, why, key, from, to. ``loaded`` is the spec as finally solved.
+            failure, why, key, from, to. ``loaded`` is the spec as finally solved;
+            ``path.stats`` counts the final solve, and ``discarded_iterations`` and
+            ``discarded_solve_time`` [s] the Ipopt work of the attempts degradation replaced.
 
     """
 
@@ -122,10 +124,12 @@ def solve(spec: LoadedSpec | str | Path) -> Result:
     """
     loaded = spec if isinstance(spec, LoadedSpec) else load_spec(spec)
     original, steps = loaded, []
+    discarded = {"iterations": 0, "solve_time": 0.0}  # the Ipopt work of degraded attempts
     while True:
         try:
             result = _solve_once(loaded)
         except (UnreachableTargetsError, SolveError) as exc:
+            _count(discarded, getattr(exc, "stats", None) or {})
             kind = "workspace" if isinstance(exc, UnreachableTargetsError) else "limits"
             step = _degrade(loaded, original, kind, str(exc))
             if step is None:
@@ -137,10 +141,19 @@ def solve(spec: LoadedSpec | str | Path) -> Result:
             step = _degrade(loaded, original, classify(failed), result.report.summary())
             if step is None:
                 break
+            _count(discarded, result.path.stats)
         loaded = step[0]
         steps.append(step[1])
     result.degradation.extend(steps)
+    result.path.stats["discarded_iterations"] = discarded["iterations"]
+    result.path.stats["discarded_solve_time"] = discarded["solve_time"]
     return result
+
+
+def _count(total: dict, stats: dict) -> None:
+    """Add a solve's Ipopt iterations and time [s] (all its attempts) to a running total."""
+    total["iterations"] += int(stats.get("total_iterations", stats.get("iterations", 0)) or 0)
+    total["solve_time"] += float(stats.get("total_solve_time", stats.get("solve_time", 0.0)) or 0)
 
 
 def _degrade(loaded: LoadedSpec, original: LoadedSpec, kind: str, why: str):

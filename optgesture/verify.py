@@ -209,7 +209,7 @@ def verify(
                     bad += [t for t in pair if t not in bad]
     free = [t["position_error_mm"] for t in targets if not t["constrained"]]
     n_con = len(targets) - len(free)
-    free_max = max(free) if free else 0.0
+    free_max = max(free) if free else float("nan")  # none free: no figure (not 0, "perfect")
     worst = max(targets, key=lambda t: t["judged_error_mm"] / t["tolerance_mm"])
     listed = ", ".join(f"{t['end_effector']} #{t['tuple']}" for t in bad[:6])
     checks.append(
@@ -218,9 +218,13 @@ def verify(
             not bad,
             worst["judged_error_mm"],
             worst["tolerance_mm"],
-            f"max error {free_max:.3f} mm at the {len(free)} free targets (tolerance "
-            f"{position_tol_mm:g} mm); {n_con} targets constrained by the hand separation; "
-            f"{len(bad)} over tolerance" + (f" ({listed})" if bad else ""),
+            (
+                f"max error {free_max:.3f} mm at the {len(free)} free targets"
+                if free
+                else "no free target"
+            )
+            + f" (tolerance {position_tol_mm:g} mm); {n_con} targets constrained by the hand "
+            f"separation; {len(bad)} over tolerance" + (f" ({listed})" if bad else ""),
         )
     )
     if orientation_tol_deg is not None:

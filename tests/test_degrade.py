@@ -42,6 +42,17 @@ def test_over_budget_traces_fewer_points():
     assert end - start <= r.schedule.budget + 1e-6
     assert r.loaded.spec.sampling.n == 8 and _within_limits(r)
     assert to_dict(r)["degradation"] == r.degradation  # the output says what was done
+    # the Ipopt work of the two replaced attempts is counted: solve them on their own
+    spent = 0
+    for n in (32, 16):
+        alone = _ball(
+            timing={"utterance": "This is a ball, round and smooth.", "keyword": "ball"},
+            sampling={"mode": "surface", "n": n, "seed": 0},
+            degradation={"enabled": False},
+        )
+        st = _solve(alone).path.stats
+        spent += st.get("total_iterations", st["iterations"])
+    assert r.path.stats["discarded_iterations"] == spent
 
 
 def test_out_of_reach_traces_it_smaller():

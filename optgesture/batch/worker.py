@@ -50,6 +50,9 @@ def result_row(result: Any) -> dict[str, Any]:
         "iterations": st.get("total_iterations", st.get("iterations")),
         "solves": len(st.get("attempts", [])) or 1,
         "solve_time_s": st.get("total_solve_time", st.get("solve_time")),
+        # the Ipopt work of the attempts that degradation replaced
+        "discarded_iterations": st.get("discarded_iterations", 0),
+        "discarded_solve_time_s": st.get("discarded_solve_time", 0.0),
         # the time to build the solver when this problem built it; 0 when it reused one
         "build_time_s": st.get("build_time") if st.get("solver_built", True) else 0.0,
         "solver_reused": not st.get("solver_built", True),

@@ -103,7 +103,14 @@ def to_dict(result: Result) -> dict[str, Any]:
             }
         )
     st = result.path.stats
-    run_keys = ("solve_time", "build_time", "warm_start_time", "total_solve_time", "solver_built")
+    run_keys = (
+        "solve_time",
+        "build_time",
+        "warm_start_time",
+        "total_solve_time",
+        "solver_built",
+        "discarded_solve_time",
+    )
     doc = {
         "format": FORMAT,
         "version": VERSION,
