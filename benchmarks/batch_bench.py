@@ -44,7 +44,6 @@ import os
 import platform
 import statistics
 import sys
-import tempfile
 import time
 from collections import Counter
 from collections.abc import Callable
@@ -57,6 +56,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
+
+from common import cache_folder, run_main  # noqa: E402 - benchmarks/common.py
 
 from optgesture.batch import DaskBackend, Job, LocalPool, make_job, run_job  # noqa: E402
 from optgesture.batch.backends import Backend  # noqa: E402
@@ -547,34 +548,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--no-jit", action="store_true", help="leave out the jit run (~20 s compile)")
     ap.add_argument("--no-dask", action="store_true", help="leave out the Dask LocalCluster")
     args = ap.parse_args(argv)
-    old = os.environ.get("OPTGESTURE_CACHE_DIR")
-    tmp = None
-    if args.cache_dir is not None:
-        cache = args.cache_dir.expanduser().resolve()
-        cache.mkdir(parents=True, exist_ok=True)
-    else:
-        tmp = tempfile.TemporaryDirectory(prefix="optgesture-batch-bench-")
-        cache = Path(tmp.name)
-    os.environ["OPTGESTURE_CACHE_DIR"] = str(cache)  # inherited by the worker processes
-    try:
+    with cache_folder(args.cache_dir, "optgesture-batch-bench-"):  # the workers inherit it
         run(args)
-    finally:
-        if old is None:
-            os.environ.pop("OPTGESTURE_CACHE_DIR", None)
-        else:
-            os.environ["OPTGESTURE_CACHE_DIR"] = old
-        if tmp is not None:
-            tmp.cleanup()
     return 0
 
 
 if __name__ == "__main__":
-    try:
-        code = main()
-    except Exception as exc:  # noqa: BLE001 - a benchmark reports, it does not fail the build
-        import traceback
-
-        traceback.print_exc()
-        print(f"benchmark aborted: {exc}", file=sys.stderr)
-        code = 0
-    sys.exit(code)
+    run_main(main)

@@ -31,7 +31,6 @@ import os
 import platform
 import statistics
 import sys
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -40,6 +39,8 @@ from typing import Any
 ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
+
+from common import cache_folder, run_main  # noqa: E402 - benchmarks/common.py
 
 import optgesture  # noqa: E402
 from optgesture.errors import OptGestureError, SolveError  # noqa: E402
@@ -521,36 +522,10 @@ def main(argv: list[str] | None = None) -> int:
         "temporary folder, so that the warm-up decomposes the collision meshes",
     )
     args = ap.parse_args(argv)
-    old = os.environ.get("OPTGESTURE_CACHE_DIR")
-    tmp = None
-    if args.cache_dir is not None:
-        cache = args.cache_dir.expanduser().resolve()
-        cache.mkdir(parents=True, exist_ok=True)
-        label = str(cache)
-    else:
-        tmp = tempfile.TemporaryDirectory(prefix="optgesture-robots-bench-")
-        cache = Path(tmp.name)
-        label = f"{cache} (temporary, removed)"
-    os.environ["OPTGESTURE_CACHE_DIR"] = str(cache)
-    try:
-        run(args, label)
-    finally:
-        if old is None:
-            os.environ.pop("OPTGESTURE_CACHE_DIR", None)
-        else:
-            os.environ["OPTGESTURE_CACHE_DIR"] = old
-        if tmp is not None:
-            tmp.cleanup()
+    with cache_folder(args.cache_dir, "optgesture-robots-bench-") as (cache, temporary):
+        run(args, f"{cache} (temporary, removed)" if temporary else str(cache))
     return 0
 
 
 if __name__ == "__main__":
-    try:
-        code = main()
-    except Exception as exc:  # noqa: BLE001 - a benchmark reports, it does not fail the build
-        import traceback
-
-        traceback.print_exc()
-        print(f"benchmark aborted: {exc}", file=sys.stderr)
-        code = 0
-    sys.exit(code)
+    run_main(main)

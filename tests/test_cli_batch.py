@@ -124,7 +124,7 @@ def test_tune_writes_a_snippet_and_a_plot(tmp_path):
     "args, mentions",
     [
         (["--param", "speed=1:2"], ["--param 'speed=1:2'", "orientation"]),
-        (["--priority", "speed=1"], ["--priority 'speed=1'", "tracking"]),
+        (["--priority", "speed=1"], ["--priority 'speed=1'", "terms are: tracking"]),
         (["-o", "/no/such/folder/best.yaml"], ["its folder does not exist"]),
     ],
 )

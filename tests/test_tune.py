@@ -43,7 +43,7 @@ def test_parse_priorities():
         "duration": 0.0,
     }
     for bad, msg in [
-        (["speed=1"], "TERM one of: tracking"),
+        (["speed=1"], "unknown term 'speed'; terms are: tracking"),
         (["tracking"], "TERM=VALUE"),
         (["tracking=x"], "not a number"),
         (["tracking=-1"], ">= 0"),

@@ -11,6 +11,7 @@ from rich.markup import escape
 from rich.table import Table
 
 import optgesture.cli as _cli
+from optgesture.assignments import parse_assignments
 from optgesture.cli import (
     EXIT_FAILED,
     Verbose,
@@ -73,19 +74,10 @@ def say(
     ):
         if value is not None and value not in valid:
             raise _bad_input(f"{name}: '{value}' is not one of {', '.join(valid)}")
-    weights = {}
-    for item in weight or []:
-        name, _, value = item.partition("=")
-        if name not in FACTORS:
-            raise _bad_input(
-                f"--weight {item}: unknown factor '{name}'; factors: {', '.join(FACTORS)}"
-            )
-        try:
-            weights[name] = float(value)
-        except ValueError:
-            raise _bad_input(f"--weight {item}: '{value}' is not a number") from None
-        if weights[name] < 0:
-            raise _bad_input(f"--weight {item}: a weight must be >= 0")
+    try:
+        weights = parse_assignments(weight, "--weight", FACTORS, "factor")
+    except OptGestureError as exc:
+        raise _bad_input(exc) from None
     base = Context()
     if context_file is not None:
         try:

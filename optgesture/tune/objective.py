@@ -23,6 +23,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+from optgesture.assignments import parse_assignments
 from optgesture.errors import OptGestureError
 from optgesture.timing.smoothness import dimensionless_jerk
 
@@ -58,18 +59,7 @@ def parse_priorities(items: list[str] | None) -> dict[str, float]:
 
     """
     out = dict.fromkeys(TERMS, 1.0)
-    for item in items or []:
-        name, sep, value = item.partition("=")
-        if not sep or name not in TERMS:
-            raise OptGestureError(
-                f"--priority '{item}': expected TERM=VALUE with TERM one of: {', '.join(TERMS)}"
-            )
-        try:
-            out[name] = float(value)
-        except ValueError:
-            raise OptGestureError(f"--priority '{item}': '{value}' is not a number") from None
-        if not out[name] >= 0:
-            raise OptGestureError(f"--priority '{item}': must be >= 0")
+    out.update(parse_assignments(items, "--priority", TERMS, "term"))
     if sum(out.values()) <= 0:
         raise OptGestureError("--priority: at least one term needs a priority > 0")
     return out
