@@ -39,9 +39,7 @@ from __future__ import annotations
 import argparse
 import copy
 import dataclasses
-import importlib.metadata
 import os
-import platform
 import statistics
 import sys
 import time
@@ -57,7 +55,7 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from common import cache_folder, run_main  # noqa: E402 - benchmarks/common.py
+from common import cache_folder, machine, print_machine, run_main  # noqa: E402 - benchmarks/common.py
 
 from optgesture.batch import DaskBackend, Job, LocalPool, make_job, run_job  # noqa: E402
 from optgesture.batch.backends import Backend  # noqa: E402
@@ -280,32 +278,8 @@ def measure_backend(
 # report
 
 
-def machine() -> dict[str, Any]:
-    model = platform.processor() or platform.machine()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    try:
-        usable = len(os.sched_getaffinity(0))
-    except AttributeError:
-        usable = os.cpu_count() or 1
-    versions = {}
-    for pkg in ("optgesture", "casadi", "dask", "distributed"):
-        try:
-            versions[pkg] = importlib.metadata.version(pkg)
-        except importlib.metadata.PackageNotFoundError:
-            versions[pkg] = "-"
-    return {
-        "cpu": model,
-        "cores": os.cpu_count() or 1,
-        "usable": usable,
-        "python": platform.python_version(),
-        "versions": versions,
-    }
+def machine_info() -> dict[str, Any]:
+    return machine(("optgesture", "casadi", "dask", "distributed"))
 
 
 def fmt(x: float, spec: str = ".2f", width: int = 8) -> str:
@@ -360,7 +334,7 @@ def not_verified(runs: list[Run]) -> list[str]:
 def run(args: argparse.Namespace) -> None:
     t_bench = time.perf_counter()
     n, w = max(2, args.problems), max(1, args.workers)
-    m = machine()
+    m = machine_info()
     print("optgesture batch benchmark: throughput on reference-class problems")
     print(
         f"{n} variants of {SPEC.relative_to(ROOT)} (seed {args.seed}): centre within "
@@ -527,11 +501,7 @@ def run(args: argparse.Namespace) -> None:
         f"total benchmark time {time.perf_counter() - t_bench:.1f} s; load average at the "
         f"end {os.getloadavg()[0]:.2f}"
     )
-    v = m["versions"]
-    print(
-        f"machine: {m['cpu']}, {m['cores']} cores ({m['usable']} usable); Python {m['python']}, "
-        + ", ".join(f"{k} {x}" for k, x in v.items())
-    )
+    print_machine(m)
 
 
 def main(argv: list[str] | None = None) -> int:

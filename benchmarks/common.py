@@ -3,12 +3,15 @@
 from __future__ import annotations
 
 import contextlib
+import importlib.metadata
 import os
+import platform
 import sys
 import tempfile
 import traceback
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
+from typing import Any
 
 
 @contextlib.contextmanager
@@ -49,3 +52,40 @@ def run_main(main: Callable[[], int]) -> None:
         print(f"benchmark aborted: {exc}", file=sys.stderr)
         code = 0
     sys.exit(code)
+
+
+def machine(packages: Sequence[str]) -> dict[str, Any]:
+    """The CPU model (``/proc/cpuinfo``), core counts, Python, and some packages' versions."""
+    model = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                model = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    try:
+        usable = len(os.sched_getaffinity(0))
+    except (AttributeError, OSError):
+        usable = os.cpu_count() or 1
+    versions = {}
+    for pkg in packages:
+        try:
+            versions[pkg] = importlib.metadata.version(pkg)
+        except importlib.metadata.PackageNotFoundError:
+            versions[pkg] = "-"
+    return {
+        "cpu": model,
+        "cores": os.cpu_count() or 1,
+        "usable": usable,
+        "python": platform.python_version(),
+        "versions": versions,
+    }
+
+
+def print_machine(m: dict[str, Any]) -> None:
+    """The closing ``machine:`` line of a benchmark's report."""
+    print(
+        f"machine: {m['cpu']}, {m['cores']} cores ({m['usable']} usable); Python {m['python']}, "
+        + ", ".join(f"{k} {x}" for k, x in m["versions"].items())
+    )

@@ -28,7 +28,6 @@ import importlib.metadata
 import importlib.util
 import math
 import os
-import platform
 import statistics
 import sys
 import time
@@ -40,7 +39,7 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from common import cache_folder, run_main  # noqa: E402 - benchmarks/common.py
+from common import cache_folder, machine, print_machine, run_main  # noqa: E402 - benchmarks/common.py
 
 import optgesture  # noqa: E402
 from optgesture.errors import OptGestureError, SolveError  # noqa: E402
@@ -260,32 +259,8 @@ def interleave(benches: list[RobotBench], repeats: int) -> None:
 # report
 
 
-def machine() -> dict[str, Any]:
-    model = platform.processor() or platform.machine()
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
-    try:
-        usable = len(os.sched_getaffinity(0))
-    except (AttributeError, OSError):
-        usable = os.cpu_count() or 1
-    versions = {}
-    for pkg in ("optgesture", "casadi", "pin", "coal", "toppra", "numpy", "qibullet"):
-        try:
-            versions[pkg] = importlib.metadata.version(pkg)
-        except importlib.metadata.PackageNotFoundError:
-            versions[pkg] = "-"
-    return {
-        "cpu": model,
-        "cores": os.cpu_count() or 1,
-        "usable": usable,
-        "python": platform.python_version(),
-        "versions": versions,
-    }
+def machine_info() -> dict[str, Any]:
+    return machine(("optgesture", "casadi", "pin", "coal", "toppra", "numpy", "qibullet"))
 
 
 def fnum(x: float, spec: str, width: int) -> str:
@@ -416,7 +391,7 @@ def details(benches: list[RobotBench]) -> list[str]:
 
 def run(args: argparse.Namespace, cache: str) -> None:
     t_bench = time.perf_counter()
-    m = machine()
+    m = machine_info()
     base = read_yaml(SPEC)  # as load_spec() reads it
     ref = make_spec(base, "reference").spec
     names = [n.strip() for n in args.robots.split(",") if n.strip()]
@@ -500,11 +475,7 @@ def run(args: argparse.Namespace, cache: str) -> None:
         f"total benchmark time {time.perf_counter() - t_bench:.1f} s; load average at the "
         f"end {os.getloadavg()[0]:.2f}"
     )
-    v = m["versions"]
-    print(
-        f"machine: {m['cpu']}, {m['cores']} cores ({m['usable']} usable); Python {m['python']}, "
-        + ", ".join(f"{k} {x}" for k, x in v.items())
-    )
+    print_machine(m)
 
 
 def main(argv: list[str] | None = None) -> int:
