@@ -217,6 +217,15 @@ def effector_sides(robot: Robot) -> np.ndarray:
     return np.array([(T.translation - sag.point) @ normal for T in robot.frame_poses(robot.rest)])
 
 
+def _separation(loaded: LoadedSpec, robot: Robot) -> float:
+    """The hands' minimum distance in the optimization, margin included [m]."""
+    opt = loaded.spec.optimization
+    dmin = robot.config.min_effector_distance
+    return (dmin if opt.min_effector_distance is None else opt.min_effector_distance) + (
+        opt.separation_margin
+    )
+
+
 def make_goals(loaded: LoadedSpec, robot: Robot, obj: PlacedObject, samples: Samples) -> GoalSet:
     """Group, order and orient the goals; check the knots and the arms' reach."""
     g, sag = loaded.spec.goals, robot.config.sagittal
@@ -237,6 +246,7 @@ def make_goals(loaded: LoadedSpec, robot: Robot, obj: PlacedObject, samples: Sam
             grouping=g.grouping,
             manual_tuples=manual,
             order=order,
+            separation=_separation(loaded, robot),
         )
     except GoalError as exc:
         msg = str(exc)

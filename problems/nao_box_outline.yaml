@@ -13,5 +13,8 @@ sampling:
   mode: outline
   n: 16
   view_direction: [1, 0, 0]            # the viewer stands in front of the robot
+goals:
+  grouping: separated        # no pair closer than the hands may come (mirror pairs on a
+                             # small object leave most targets out of the hands' reach)
 verify:
   position_mm: 5.0

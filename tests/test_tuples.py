@@ -60,6 +60,24 @@ def test_mirror_symmetric_set_gives_exact_mirror_pairs(method: str, tilt: float)
     np.testing.assert_allclose(points[tuples[:, 0]], mirrored, atol=1e-12)
 
 
+def test_separated_keeps_mirror_pairs_that_are_apart_and_swaps_the_close_ones() -> None:
+    points, _ = _symmetric_sphere(16, seed=4, tilt=0.0)
+    p0, normal = _plane(0.0)
+    mirror = group_tuples(points, 2, LEFT_RIGHT, p0, normal, method="mirror")
+    gap = lambda t: np.linalg.norm(points[t[:, 0]] - points[t[:, 1]], axis=1)  # noqa: E731
+    # far apart already: the same pairs as mirroring
+    low = 0.5 * float(gap(mirror).min())
+    same = group_tuples(points, 2, LEFT_RIGHT, p0, normal, method="separated", separation=low)
+    assert same.tolist() == mirror.tolist()
+    need = float(np.quantile(gap(mirror), 0.5))  # half of the mirror pairs are too close
+    sep = group_tuples(points, 2, LEFT_RIGHT, p0, normal, method="separated", separation=need)
+    assert np.all(_signed(points[sep[:, 0]]) >= 0) and np.all(_signed(points[sep[:, 1]]) <= 0)
+    assert sorted(sep.ravel().tolist()) == list(range(len(points)))  # each point once
+    short = lambda t: np.maximum(0, need - gap(t)).sum()  # noqa: E731
+    assert short(sep) < 0.2 * short(mirror)
+    assert (gap(sep) >= need - 1e-9).sum() > (gap(mirror) >= need - 1e-9).sum()
+
+
 def test_effector_sides_choose_columns() -> None:
     points, _ = _symmetric_sphere(10, seed=2, tilt=0.0)
     p0, normal = _plane()

@@ -23,7 +23,8 @@ if TYPE_CHECKING:
 
 logger = logging.getLogger(__name__)
 
-GROUPING_METHODS = ("auto", "mirror", "nearest")
+GROUPING_METHODS = ("auto", "mirror", "nearest", "separated")
+SHORTFALL_WEIGHT = 10.0  # "separated": metres of mirror mismatch one metre of shortfall costs
 #: Default ``mirror_tol`` as a fraction of the point cloud's extent (bounding-box diagonal).
 MIRROR_TOL_FRACTION = 0.1
 #: Local search is run from this many of the best nearest-neighbour paths (fewer when large).
@@ -56,6 +57,7 @@ def group_tuples(
     sagittal_normal: ArrayLike3,
     method: str = "auto",
     mirror_tol: float | None = None,
+    separation: float = 0.0,
 ) -> np.ndarray:
     """Group world-frame goal points into n-tuples, one point per end-effector.
 
@@ -64,7 +66,10 @@ def group_tuples(
     the larger ``effector_sides`` value. Halves are paired by optimal assignment: ``mirror``
     minimizes the distance between a point and the mirror image of its partner, ``nearest``
     the plain distance, ``auto`` uses ``mirror`` if the median mirror mismatch of the optimal
-    mirror pairing is below ``mirror_tol`` and ``nearest`` otherwise. n == 1: 1-tuples.
+    mirror pairing is below ``mirror_tol`` and ``nearest`` otherwise. ``separated`` is
+    ``mirror`` plus :data:`SHORTFALL_WEIGHT` times how far a pair falls short of
+    ``separation``: pairs near the plane, which mirror pairing makes too close for both hands,
+    are swapped for partners far enough apart (small robots, small objects). n == 1: 1-tuples.
     n > 2: points are cut into n slabs along the plane normal, slab k going to the effector
     with the k-th largest ``effector_sides`` value, and slabs are chained by optimal
     (``nearest``) assignment, slab to slab.
@@ -79,6 +84,8 @@ def group_tuples(
         method: ``"auto"``, ``"mirror"`` (n == 2 only) or ``"nearest"``.
         mirror_tol: median mirror mismatch [m] below which ``auto`` mirrors; default 10% of
             the bounding-box diagonal of ``points``.
+        separation: the least distance between a tuple's two points that ``separated``
+            aims for [m] (the hands' minimum distance plus the margin).
 
     Returns:
         Sample indices (M, n) int, M = N / n; column e is effector e. Rows are sorted.
@@ -120,6 +127,12 @@ def group_tuples(
         p, q = points[pos], points[neg]
         mirrored = q - 2.0 * dist[neg][:, None] * normal
         use_mirror = False
+        if method == "separated":
+            shortfall = np.maximum(0.0, separation - cdist(p, q))
+            cost = cdist(p, mirrored) + SHORTFALL_WEIGHT * shortfall
+            rows, cols = linear_sum_assignment(cost)
+            out[:, by_side[0]], out[:, by_side[1]] = pos[rows], neg[cols]
+            return out[np.lexsort(out.T[::-1])]
         if method != "nearest":
             cost = cdist(p, mirrored)
             rows, cols = linear_sum_assignment(cost)
@@ -199,6 +212,7 @@ def build_goalset(
     manual_tuples: Sequence[Sequence[int]] | None = None,
     order: str | Sequence[int] | np.ndarray = "auto",
     up_hint: ArrayLike3 = (0.0, 0.0, 1.0),
+    separation: float = 0.0,
 ) -> GoalSet:
     """Goal poses for all effectors: place samples, group into tuples, order, orient.
 
@@ -215,6 +229,7 @@ def build_goalset(
             each sample at most once, not all samples need to be used.
         order: ``"auto"`` (``order_tuples``) or an explicit permutation of ``range(M)``.
         up_hint: world hint for the roll about the approach axis (see ``poses``).
+        separation: the hands' minimum distance plus margin [m], for ``separated``.
 
     Returns:
         The ordered ``GoalSet`` (M tuples of n poses).
@@ -233,7 +248,13 @@ def build_goalset(
         tuples = _check_manual_tuples(manual_tuples, len(samples), n)
     else:
         tuples = group_tuples(
-            positions, n, effector_sides, sagittal_point, sagittal_normal, method=grouping
+            positions,
+            n,
+            effector_sides,
+            sagittal_point,
+            sagittal_normal,
+            method=grouping,
+            separation=separation,
         )
     if isinstance(order, str):
         if order != "auto":

@@ -122,13 +122,15 @@ class GoalsSpec(_Strict):
     """How samples become ordered n-tuples of goal poses.
 
     Attributes:
-        grouping: ``auto`` (mirror pairs when the shape allows), ``mirror`` or ``nearest``.
+        grouping: ``auto`` (mirror pairs when the shape allows), ``mirror``, ``nearest``, or
+            ``separated`` (mirror pairs, but no pair closer than the hands may come: for small
+            robots and objects).
         tuples: manual grouping: lists of sample indices, one per end-effector.
         order: ``auto`` (short path by 2-opt) or a permutation of the tuple indices.
 
     """
 
-    grouping: Literal["auto", "mirror", "nearest"] = "auto"
+    grouping: Literal["auto", "mirror", "nearest", "separated"] = "auto"
     tuples: list[list[Annotated[int, Field(ge=0), _NO_BOOL]]] | None = None
     order: _Order = "auto"
 
