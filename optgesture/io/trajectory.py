@@ -202,9 +202,11 @@ def _audience(result: Result) -> dict[str, Any]:
 
 
 def _rows(values: list) -> str:
-    """A sampled array as JSON, one sample per line (the C encoder: 4x faster than indent)."""
-    enc = json.JSONEncoder(separators=(",", ":"), allow_nan=False).encode
-    return "[\n  " + ",\n  ".join(enc(v) for v in values) + "\n ]"
+    """A sampled array as JSON, one sample per line (one pass of the C encoder)."""
+    text = json.dumps(values, separators=(",", ":"), allow_nan=False)
+    if text.startswith("[["):  # (T, nv): a line per row
+        return "[\n  " + text[1:-1].replace("],[", "],\n  [") + "\n ]"
+    return text
 
 
 def to_dict_text(result: Result) -> str:
