@@ -28,7 +28,7 @@ def run(path):
 
 
 def test_there_are_notebooks():
-    assert {p.stem for p in NOTEBOOKS} >= {"quickstart", "tuning"}
+    assert {p.stem for p in NOTEBOOKS} >= {"quickstart", "tuning", "batch"}
 
 
 def test_quickstart():
@@ -49,6 +49,17 @@ def test_tuning():
     assert length[2] < length[1] < length[0]
     # the bundled weights (second of each sweep) verify
     assert summary["verified"][1] and summary["verified"][4]
+
+
+def test_batch():
+    summary, _ = run(ROOT / "notebooks" / "batch.ipynb")
+    assert summary["problems"] == 4 and summary["verified"] == 4
+    assert summary["skipped_again"] == 4  # the second run solved nothing
+    # the sweep's stroke durations, each twice (two orientation weights)
+    assert summary["strokes"] == pytest.approx([5.0, 5.0, 7.0, 7.0], abs=0.02)
+    assert summary["trials"] == 4
+    assert summary["reference_score"] == pytest.approx(1.0)
+    assert summary["best_score"] <= 1.0
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
