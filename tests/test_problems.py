@@ -17,6 +17,12 @@ from optgesture.io.trajectory import read_trajectory
 from .utils import CI, PROBLEMS
 
 SPECS = sorted(PROBLEMS.glob("*.yaml"))
+# [mm] free targets are reached within 1 mm, except on the small robots, within their problems'
+# 5 mm tolerance: iCub's hands are large for its 0.10 m ball and collision avoidance (their
+# convex hulls) holds one free target 4.7 mm off (orientation weight 1 instead of 10: 4.6 mm);
+# Pepper's hands barely cross the midline, and its free targets there stay 3.7 mm off
+# (orientation_scale 0.01 or 0: 4.2 and 4.1 mm: reach, not the orientation term)
+FREE_TOL_MM = {"icub_ball": 5.0, "pepper_ball": 5.0}
 SOFTBANK = ("pepper_", "nao_")  # need the softbank extra (qibullet); CI installs it
 HAVE_QIBULLET = importlib.util.find_spec("qibullet") is not None
 PARAMS = [
@@ -133,7 +139,7 @@ def test_tracking_recomputed(solved):
             if gap >= dmin + margin:
                 free_errors.append(err)
     assert free_errors, "no target is free of the separation constraint"
-    assert max(free_errors) <= 1e-3
+    assert max(free_errors) <= 1e-3 * FREE_TOL_MM.get(result.loaded.spec.name, 1.0)
 
 
 def test_hands_apart_on_a_dense_grid(solved):

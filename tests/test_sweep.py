@@ -191,3 +191,14 @@ def test_labels_and_safe_names():
     assert label([0.6, 0, 0.79]) == "0.6_0_0.79"
     assert label({"a": 1}) is None
     assert safe_name("a b/c") == "a_b_c" and safe_name("../x") == "x"
+
+
+def test_with_jit_sets_the_key_and_changes_the_digest():
+    from optgesture.batch.jobs import with_jit
+
+    jobs = collect([str(GRID)])
+    compiled = with_jit(jobs)
+    assert [j.name for j in compiled] == [j.name for j in jobs]
+    assert all(j.loaded().spec.optimization.jit for j in compiled)
+    assert not any(j.loaded().spec.optimization.jit for j in jobs)  # the originals untouched
+    assert {j.digest for j in compiled}.isdisjoint({j.digest for j in jobs})

@@ -55,6 +55,9 @@ def batch(
     timeout: Annotated[
         float, typer.Option("--connect-timeout", help="Seconds to reach the scheduler.")
     ] = 10.0,
+    jit: Annotated[
+        bool, typer.Option("--jit", help="Compile each NLP structure to C (cached on disk).")
+    ] = False,
     verbose: Verbose = 0,
 ) -> None:
     """Solve many problems; write OUTPUT/<name>/trajectory.json and OUTPUT/index.csv.
@@ -63,11 +66,14 @@ def batch(
     the batch. Exit 0 when every problem verified, 1 when some did not, 2 on bad input.
     """
     from optgesture.batch import collect, make_backend, run_batch
+    from optgesture.batch.jobs import with_jit
     from optgesture.batch.runner import check_writable, finished_row
 
     _setup_logging(verbose)
     try:
         todo = collect(specs, max_problems)
+        if jit:
+            todo = with_jit(todo)
     except OptGestureError as exc:
         raise _bad_input(exc) from None
     if dry_run:
