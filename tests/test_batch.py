@@ -156,6 +156,8 @@ def test_local_pool_survives_a_dying_worker(jobs, tmp_path):
     assert rows["good"]["status"] == "error"
     assert "worker process died" in rows["good"]["message"]
     assert len(summary.rows) == 3
+    # the jobs in flight with it were run again alone, and finished
+    assert rows["failing"]["status"] == rows["invalid"]["status"] == "verified"
 
 
 def test_dask_local_cluster_gives_the_same_outputs_and_resumes(serial, jobs, tmp_path):

@@ -78,8 +78,9 @@ class InProcess(Backend):
 class LocalPool(Backend):
     """A pool of worker processes on this machine (started by ``spawn``).
 
-    A worker that dies (a crash in native code) breaks the pool: the jobs in flight are run
-    again once on a new pool, and a job in flight at two breaks is recorded as an ``error``.
+    A worker that dies (a crash in native code) breaks the pool and every job in flight with
+    it. Those jobs are then run one at a time on a fresh pool: the one that breaks it alone is
+    recorded as an ``error`` ("the worker process died"), and the others finish normally.
     """
 
     name = "local pool"
@@ -94,19 +95,33 @@ class LocalPool(Backend):
         ctx = multiprocessing.get_context("spawn")
         return ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
 
+    def _restart(self) -> None:
+        assert self._pool is not None
+        self._pool.shutdown(wait=False, cancel_futures=True)
+        self._pool = self._new_pool()
+
     def run(self, jobs: Iterable[Job], fn: Task = run_job) -> Iterator[tuple[Job, Outcome]]:
         """Yield each job with its outcome as it finishes."""
         queue = list(jobs)[::-1]
-        suspects: set[str] = set()
         self._pool = self._new_pool()
         try:
-            yield from self._drain(queue, suspects, fn)
+            yield from self._drain(queue, fn)
         finally:
             self.close()
 
-    def _drain(
-        self, queue: list[Job], suspects: set[str], fn: Task
-    ) -> Iterator[tuple[Job, Outcome]]:
+    def _alone(self, job: Job, fn: Task) -> Outcome:
+        """Run a suspect by itself: if the pool breaks now, this job broke it."""
+        assert self._pool is not None
+        try:
+            return self._pool.submit(fn, job).result()
+        except BrokenProcessPool:
+            self._restart()
+            log.warning("%s: the worker process died while solving it", job.name)
+            return _crashed(job, "the worker process died while solving it")
+        except Exception as exc:  # the task raised, or its outcome did not pickle
+            return _crashed(job, _one_line(exc))
+
+    def _drain(self, queue: list[Job], fn: Task) -> Iterator[tuple[Job, Outcome]]:
         assert self._pool is not None
         flight: dict[Future, Job] = {}
         while queue or flight:
@@ -126,17 +141,14 @@ class LocalPool(Backend):
                     outcome = _crashed(job, _one_line(exc))
                 yield job, outcome
             if broken:
-                broken += list(flight.values())
+                suspects = broken + list(flight.values())
                 flight.clear()
-                self._pool.shutdown(wait=False, cancel_futures=True)
-                self._pool = self._new_pool()
-                for job in broken:
-                    if job.name in suspects:
-                        yield job, _crashed(job, "the worker process died while solving it")
-                    else:
-                        suspects.add(job.name)
-                        queue.append(job)
-                log.warning("a worker process died; %d jobs run again", len(broken))
+                self._restart()
+                log.warning(
+                    "a worker process died; %d jobs run again, one at a time", len(suspects)
+                )
+                for job in suspects:
+                    yield job, self._alone(job, fn)
 
     def close(self) -> None:
         """Shut the pool down (pending jobs are cancelled)."""
