@@ -78,6 +78,20 @@ def test_separated_keeps_mirror_pairs_that_are_apart_and_swaps_the_close_ones() 
     assert (gap(sep) >= need - 1e-9).sum() > (gap(mirror) >= need - 1e-9).sum()
 
 
+def test_auto_separates_only_when_most_mirror_pairs_are_too_close() -> None:
+    points, _ = _symmetric_sphere(16, seed=4, tilt=0.0)
+    p0, normal = _plane(0.0)
+    mirror = group_tuples(points, 2, LEFT_RIGHT, p0, normal, method="mirror")
+    gaps = np.sort(np.linalg.norm(points[mirror[:, 0]] - points[mirror[:, 1]], axis=1))
+    few = 0.5 * (gaps[4] + gaps[5])  # 5 of 16 pairs short: stays mirror
+    auto = group_tuples(points, 2, LEFT_RIGHT, p0, normal, method="auto", separation=few)
+    assert auto.tolist() == mirror.tolist()
+    most = 0.5 * (gaps[11] + gaps[12])  # 12 of 16 short: separated
+    auto = group_tuples(points, 2, LEFT_RIGHT, p0, normal, method="auto", separation=most)
+    sep = group_tuples(points, 2, LEFT_RIGHT, p0, normal, method="separated", separation=most)
+    assert auto.tolist() == sep.tolist() != mirror.tolist()
+
+
 def test_effector_sides_choose_columns() -> None:
     points, _ = _symmetric_sphere(10, seed=2, tilt=0.0)
     p0, normal = _plane()

@@ -24,6 +24,7 @@ if TYPE_CHECKING:
 logger = logging.getLogger(__name__)
 
 GROUPING_METHODS = ("auto", "mirror", "nearest", "separated")
+AUTO_SEPARATED = 2 / 3  # "auto": separated when more mirror pairs than this are too close
 SHORTFALL_WEIGHT = 10.0  # "separated": metres of mirror mismatch one metre of shortfall costs
 #: Default ``mirror_tol`` as a fraction of the point cloud's extent (bounding-box diagonal).
 MIRROR_TOL_FRACTION = 0.1
@@ -69,7 +70,10 @@ def group_tuples(
     mirror pairing is below ``mirror_tol`` and ``nearest`` otherwise. ``separated`` is
     ``mirror`` plus :data:`SHORTFALL_WEIGHT` times how far a pair falls short of
     ``separation``: pairs near the plane, which mirror pairing makes too close for both hands,
-    are swapped for partners far enough apart (small robots, small objects). n == 1: 1-tuples.
+    are swapped for partners far enough apart (small robots, small objects). ``auto`` takes
+    ``separated`` when more than :data:`AUTO_SEPARATED` of the mirror pairs are closer than
+    ``separation`` (bundled PR2 and Baxter problems: at most 58%; Pepper's and NAO's
+    reference balls: 94%). n == 1: 1-tuples.
     n > 2: points are cut into n slabs along the plane normal, slab k going to the effector
     with the k-th largest ``effector_sides`` value, and slabs are chained by optimal
     (``nearest``) assignment, slab to slab.
@@ -142,6 +146,14 @@ def group_tuples(
             mismatch = float(np.median(cost[rows, cols]))
             use_mirror = method == "mirror" or mismatch < tol
             logger.debug("median mirror mismatch %.4g m, tol %.4g m", mismatch, tol)
+            if method == "auto" and use_mirror and separation > 0:
+                short = np.linalg.norm(p[rows] - q[cols], axis=1) < separation
+                if short.mean() > AUTO_SEPARATED:  # a small object: most pairs too close
+                    logger.debug("%.0f%% of mirror pairs too close: separated", 100 * short.mean())
+                    return group_tuples(
+                        points, n, sides, sagittal_point, sagittal_normal, "separated",
+                        mirror_tol, separation,
+                    )  # fmt: skip
         if not use_mirror:
             rows, cols = linear_sum_assignment(cdist(p, q))
         out[:, by_side[0]], out[:, by_side[1]] = pos[rows], neg[cols]
