@@ -33,7 +33,6 @@ import shutil
 import statistics
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -43,6 +42,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
+
+from common import cache_folder, run_main  # noqa: E402 - benchmarks/common.py
 
 from optgesture.errors import OptGestureError, SolveError  # noqa: E402
 from optgesture.optimize.ik import solve_ik  # noqa: E402
@@ -971,25 +972,9 @@ def main(argv: list[str] | None = None) -> int:
         help="also measure jit for K = 32, 64 (a compile of 15-70 s each, unless cached)",
     )
     args = ap.parse_args(argv)
-    old = os.environ.get("OPTGESTURE_CACHE_DIR")
-    tmp = None
-    if args.cache_dir is not None:
-        cache = args.cache_dir.expanduser().resolve()
-        cache.mkdir(parents=True, exist_ok=True)
-    else:
-        tmp = tempfile.TemporaryDirectory(prefix="optgesture-bench-")
-        cache = Path(tmp.name)
-    os.environ["OPTGESTURE_CACHE_DIR"] = str(cache)
-    try:
+    with cache_folder(args.cache_dir, "optgesture-bench-") as (cache, temporary):
         res = run(args, cache)
-    finally:
-        if old is None:
-            os.environ.pop("OPTGESTURE_CACHE_DIR", None)
-        else:
-            os.environ["OPTGESTURE_CACHE_DIR"] = old
-        if tmp is not None:
-            tmp.cleanup()
-    if tmp is not None:
+    if temporary:
         res["cache_dir"] += " (temporary, removed)"
     print("\n".join(report(res)))
     if args.json:
@@ -999,12 +984,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    try:
-        code = main()
-    except Exception as exc:  # noqa: BLE001 - a benchmark reports, it does not fail the build
-        import traceback
-
-        traceback.print_exc()
-        print(f"benchmark aborted: {exc}", file=sys.stderr)
-        code = 0
-    sys.exit(code)
+    run_main(main)
