@@ -15,24 +15,19 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from optgesture.errors import RobotConfigError, UnknownNameError
+from optgesture.errors import RobotConfigError
 from optgesture.robot.config import (
     RobotConfig,
     find_robot_config,
     load_robot_config,
     resolve_urdf,
 )
+from optgesture.robot.validate import (
+    check_chain,
+    check_names,
+)
 
 log = logging.getLogger(__name__)
-
-REVOLUTE = {"JointModelRX", "JointModelRY", "JointModelRZ", "JointModelRevoluteUnaligned"}
-CONTINUOUS = {
-    "JointModelRUBX",
-    "JointModelRUBY",
-    "JointModelRUBZ",
-    "JointModelRevoluteUnboundedUnaligned",
-}
-PRISMATIC = {"JointModelPX", "JointModelPY", "JointModelPZ", "JointModelPrismaticUnaligned"}
 
 
 @dataclass(frozen=True, eq=False)
@@ -175,69 +170,6 @@ class Robot:
         return np.clip(angles, self.lower, self.upper)
 
 
-def _check_names(cfg: RobotConfig, model: pin.Model, source: str) -> None:
-    joints = [n for n in model.names[1:]]
-    frames = [f.name for f in model.frames]
-    where = f"robot {cfg.name}"
-    if not model.existFrame(cfg.base_frame):
-        raise RobotConfigError(
-            source, "base_frame", str(UnknownNameError("frame", cfg.base_frame, where, frames))
-        )
-    for i, ee in enumerate(cfg.end_effectors):
-        if not model.existFrame(ee.frame):
-            raise RobotConfigError(
-                source,
-                f"end_effectors[{i}].frame",
-                str(UnknownNameError("frame", ee.frame, where, frames)),
-            )
-        for k, jn in enumerate(ee.joints):
-            if jn not in joints:
-                raise RobotConfigError(
-                    source,
-                    f"end_effectors[{i}].joints[{k}]",
-                    str(UnknownNameError("joint", jn, where, joints)),
-                )
-    for key in ("locked", "rest"):
-        for jn in getattr(cfg, key):
-            if jn not in joints:
-                raise RobotConfigError(
-                    source, f"{key}.{jn}", str(UnknownNameError("joint", jn, where, joints))
-                )
-    for key in ("velocity", "acceleration"):
-        for jn in getattr(cfg.limits, key):
-            if jn not in joints:
-                raise RobotConfigError(
-                    source,
-                    f"limits.{key}.{jn}",
-                    str(UnknownNameError("joint", jn, where, joints)),
-                )
-
-
-def _check_chain(cfg: RobotConfig, model: pin.Model, source: str) -> None:
-    """Each arm joint must be an ancestor of its tool frame."""
-    for i, ee in enumerate(cfg.end_effectors):
-        j = model.frames[model.getFrameId(ee.frame)].parentJoint
-        ancestors = set()
-        while j > 0:
-            ancestors.add(model.names[j])
-            j = model.parents[j]
-        for k, jn in enumerate(ee.joints):
-            if jn not in ancestors:
-                raise RobotConfigError(
-                    source,
-                    f"end_effectors[{i}].joints[{k}]",
-                    f"joint '{jn}' does not move frame '{ee.frame}' (not on its kinematic chain)",
-                )
-            jm = model.joints[model.getJointId(jn)]
-            kind = jm.shortname()
-            if kind not in REVOLUTE | CONTINUOUS | PRISMATIC:
-                raise RobotConfigError(
-                    source,
-                    f"end_effectors[{i}].joints[{k}]",
-                    f"joint '{jn}' is of unsupported type {kind} (1-DoF joints only)",
-                )
-
-
 def build_robot(cfg: RobotConfig, config_path: Path) -> Robot:
     """Build a :class:`Robot` from a validated config."""
     source = str(config_path)
@@ -247,8 +179,8 @@ def build_robot(cfg: RobotConfig, config_path: Path) -> Robot:
         full = pin.buildModelFromUrdf(str(urdf))
     except Exception as exc:  # noqa: BLE001 - Pinocchio raises plain RuntimeError/ValueError
         raise RobotConfigError(source, "urdf", f"cannot parse URDF {urdf}: {exc}") from None
-    _check_names(cfg, full, source)
-    _check_chain(cfg, full, source)
+    check_names(cfg, full, source)
+    check_chain(cfg, full, source)
     for ee in cfg.end_effectors:  # tool points the URDF has no frame for
         if ee.tool_frame != ee.frame:
             parent = full.getFrameId(ee.frame)
