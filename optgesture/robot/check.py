@@ -21,6 +21,7 @@ from optgesture.robot.workspace import (
     propose_gesture_space,
     sample_workspace,
     traces,
+    within_margin,
 )
 
 PLACEHOLDER_VELOCITY = 100.0  # [rad/s] a URDF velocity limit above this is a placeholder
@@ -119,9 +120,10 @@ def check_robot(path: str | Path, samples: int = 100000, margin: float = 0.02) -
     _collisions(robot, check)
     ws = sample_workspace(robot, samples)
     check.workspace = [(s.min(axis=0), s.max(axis=0)) for s in ws.samples]
-    check.proposed = propose_gesture_space(robot, ws, margin)
+    inner = within_margin(robot, ws, margin)  # once: the body occupancy takes up to a second
+    check.proposed = propose_gesture_space(robot, inner)
     gs = robot.config.gesture_space
-    check.configured_reached = traces(robot, ws, np.asarray(gs.centre), gs.size / 2, margin)
+    check.configured_reached = traces(robot, inner, np.asarray(gs.centre), gs.size / 2)
     if check.proposed is None:
         check.problems.append(
             f"no gesture space of 4 cm or more is reached by both hands with a {margin * 1e3:.0f}"

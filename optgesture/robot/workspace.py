@@ -31,6 +31,8 @@ class Workspace:
         voxel: edge of a voxel [m].
         reach: per hand, a boolean grid of the voxels its tool frame reaches (closed).
         samples: per hand, (N, 3) the sampled tool positions [m].
+        margin: how far the grids keep inside the sampled boundary and away from the body
+            [m] (:func:`within_margin`; 0: as sampled).
 
     """
 
@@ -38,17 +40,15 @@ class Workspace:
     voxel: float
     reach: tuple[np.ndarray, ...]
     samples: tuple[np.ndarray, ...]
+    margin: float = 0.0
 
     def index(self, points: np.ndarray) -> np.ndarray:
         """(k, 3) voxel indices of points (possibly outside the grid)."""
         return np.floor((np.asarray(points) - self.origin) / self.voxel + 0.5).astype(int)
 
-    def reached(self, hand: int, points: np.ndarray, margin: float = 0.0) -> np.ndarray:
-        """(k,) whether each point lies in the hand's workspace, ``margin`` [m] inside it."""
+    def reached(self, hand: int, points: np.ndarray) -> np.ndarray:
+        """(k,) whether each point lies in the hand's workspace."""
         grid = self.reach[hand]
-        if margin > 0:
-            r = int(np.ceil(margin / self.voxel))
-            grid = ndimage.binary_erosion(grid, _ball(r), border_value=0)
         idx = self.index(points)
         inside = np.all((idx >= 0) & (idx < np.array(grid.shape)), axis=1)
         out = np.zeros(len(idx), dtype=bool)
@@ -171,26 +171,29 @@ def _sides(robot: Robot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return point, normal, np.sign((rest - point) @ normal)
 
 
-def _eroded(robot: Robot, workspace: Workspace, margin: float) -> Workspace:
-    """The workspace ``margin`` inside its boundary and away from the body."""
+def within_margin(robot: Robot, workspace: Workspace, margin: float) -> Workspace:
+    """The workspace ``margin`` [m] inside its boundary and away from the body."""
     body = body_occupancy(robot, workspace, margin)
     r = max(1, int(np.ceil(margin / workspace.voxel)))
     grids = [ndimage.binary_erosion(g, _ball(r), border_value=0) & ~body for g in workspace.reach]
-    return Workspace(workspace.origin, workspace.voxel, tuple(grids), workspace.samples)
+    return Workspace(workspace.origin, workspace.voxel, tuple(grids), workspace.samples, margin)
 
 
-def _traced(robot: Robot, eroded: Workspace, centre: np.ndarray, radius: float) -> bool:
+Sides = tuple[np.ndarray, np.ndarray, np.ndarray]
+
+
+def _traced(robot: Robot, ws: Workspace, centre: np.ndarray, radius: float, sides: Sides) -> bool:
     """Whether every point of the sphere is reached by the hand on its side (see module)."""
-    point, normal, side = _sides(robot)
+    point, normal, side = sides
     pts = centre + radius * _UNITS
     s = (pts - point) @ normal
     if robot.n_effectors == 1:
-        return bool(eroded.reached(0, pts).all())
+        return bool(ws.reached(0, pts).all())
     # the band the hands cannot both enter: its targets are constrained by the separation
     band = 0.5 * robot.config.min_effector_distance
     for e in range(robot.n_effectors):
         mine = (side[e] * s) > band
-        if not eroded.reached(e, pts[mine]).all():
+        if not ws.reached(e, pts[mine]).all():
             return False
     return True
 
@@ -198,41 +201,43 @@ def _traced(robot: Robot, eroded: Workspace, centre: np.ndarray, radius: float) 
 _UNITS = _sphere_points()
 
 
-def traces(
-    robot: Robot, workspace: Workspace, centre: np.ndarray, radius: float, margin: float = 0.02
-) -> bool:
-    """Whether both hands trace a ball of ``radius`` [m] at ``centre`` with ``margin`` [m]."""
-    return _traced(robot, _eroded(robot, workspace, margin), np.asarray(centre, float), radius)
+def traces(robot: Robot, workspace: Workspace, centre: np.ndarray, radius: float) -> bool:
+    """Whether both hands trace a ball of ``radius`` [m] at ``centre`` in the workspace.
+
+    Pass the workspace through :func:`within_margin` first, for a margin to spare.
+    """
+    return _traced(robot, workspace, np.asarray(centre, float), radius, _sides(robot))
 
 
 def propose_gesture_space(
-    robot: Robot, workspace: Workspace, margin: float = 0.02, min_size: float = 0.04
+    robot: Robot, workspace: Workspace, min_size: float = 0.04
 ) -> GestureSpace | None:
-    """The largest ball both hands trace with ``margin`` to spare (None: none of ``min_size``).
+    """The largest ball both hands trace in the workspace (None: none of ``min_size`` [m]).
 
-    Centres are tried on the sagittal plane over the voxels either hand reaches; the radius is
-    found by bisection (to 2.5 mm); ties go to the centre closest to the hands at rest.
+    Pass the workspace through :func:`within_margin` for a margin to spare. Centres are tried
+    on the sagittal plane over the voxels either hand reaches; the radius is found by
+    bisection (to 2.5 mm); ties go to the centre closest to the hands at rest.
     """
-    point, normal, _ = _sides(robot)
-    eroded = _eroded(robot, workspace, margin)
-    either = np.argwhere(np.logical_or.reduce(eroded.reach))
+    sides = _sides(robot)
+    point, normal, _ = sides
+    either = np.argwhere(np.logical_or.reduce(workspace.reach))
     if len(either) == 0:
         return None
-    cands = eroded.origin + either * eroded.voxel
+    cands = workspace.origin + either * workspace.voxel
     cands = cands - np.outer((cands - point) @ normal, normal)
-    cands = np.unique(np.round(cands / eroded.voxel).astype(int), axis=0) * eroded.voxel
+    cands = np.unique(np.round(cands / workspace.voxel).astype(int), axis=0) * workspace.voxel
     mid = robot.effector_positions(robot.rest[None])[0].mean(axis=0)
     best: tuple[float, float, np.ndarray] | None = None
     for c in cands:
-        if not _traced(robot, eroded, c, min_size / 2):
+        if not _traced(robot, workspace, c, min_size / 2, sides):
             continue
         lo, hi = min_size / 2, 0.6
         while hi - lo > 0.0025:
             m = 0.5 * (lo + hi)
-            lo, hi = (m, hi) if _traced(robot, eroded, c, m) else (lo, m)
+            lo, hi = (m, hi) if _traced(robot, workspace, c, m, sides) else (lo, m)
         key = (round(lo, 3), -float(np.linalg.norm(c - mid)))
         if best is None or key > (best[0], best[1]):
             best = (key[0], key[1], c)
     if best is None:
         return None
-    return GestureSpace(best[2], 2 * best[0], margin)
+    return GestureSpace(best[2], 2 * best[0], workspace.margin)
