@@ -122,6 +122,8 @@ def test_inline_spec(tmp_path):
          "positive integer"),
         ("sweep: {base: base.yaml, grid: {sampling.n: [8]}}\nrobot: pr2", "robot",
          "only the 'sweep' block"),
+        ("sweep: {base: base.yaml, grid: {name.sub: [1]}}", "sweep.grid.name.sub",
+         "'name' is not a mapping in the base spec"),
     ],
 )  # fmt: skip
 def test_bad_sweeps(tmp_path, body, key, reason):

@@ -33,7 +33,7 @@ from typing import Any
 
 from optgesture.errors import SpecError, SweepError
 from optgesture.spec import LoadedSpec, spec_from_dict
-from optgesture.spec.load import read_yaml
+from optgesture.spec.load import read_yaml, set_key
 
 SWEEP_KEYS = ("base", "spec", "name", "limit", "grid")
 _SAFE = re.compile(r"[^A-Za-z0-9._+-]+")
@@ -93,20 +93,6 @@ def label(value: Any) -> str | None:
     if isinstance(value, list) and all(not isinstance(v, (dict, list)) for v in value):
         return "_".join(label(v) or "" for v in value)
     return None
-
-
-def set_key(data: dict[str, Any], dotted: str, value: Any) -> None:
-    """Set ``a.b.c`` in nested mappings, creating the missing levels."""
-    parts = dotted.split(".")
-    node = data
-    for part in parts[:-1]:
-        nxt = node.get(part)
-        if nxt is None:
-            nxt = node[part] = {}
-        if not isinstance(nxt, dict):
-            raise ValueError(f"'{part}' is not a mapping in the base spec")
-        node = nxt
-    node[parts[-1]] = copy.deepcopy(value)
 
 
 def _axis(source: str, key: str, values: Any) -> list[tuple[str, Any]]:
@@ -210,7 +196,7 @@ def expand_sweep(path: Path, data: dict[str, Any], limit: int | None = None) -> 
             try:
                 set_key(spec, key, value)
             except ValueError as exc:
-                raise SweepError(source, f"sweep.grid.{key}", str(exc)) from None
+                raise SweepError(source, f"sweep.grid.{key}", f"{exc} in the base spec") from None
             parts.append(f"{short}-{lab}")
         name = ".".join(parts)
         spec["name"] = name

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import difflib
 import logging
 from pathlib import Path
@@ -209,3 +210,22 @@ def validate_model(
         more = f" (and {len(errors) - 1} more problem{'s' if len(errors) > 2 else ''})"
         reason = _reason(first, model) + (more if len(errors) > 1 else "")
         raise error(source, key, reason) from None
+
+
+def set_key(data: dict[str, Any], dotted: str, value: Any) -> None:
+    """Set ``a.b.c`` in nested mappings (a parsed spec), creating the missing levels.
+
+    Raises:
+        ValueError: a level on the way holds something other than a mapping.
+
+    """
+    parts = dotted.split(".")
+    node = data
+    for part in parts[:-1]:
+        nxt = node.get(part)
+        if nxt is None:
+            nxt = node[part] = {}
+        if not isinstance(nxt, dict):
+            raise ValueError(f"'{part}' is not a mapping")
+        node = nxt
+    node[parts[-1]] = copy.deepcopy(value)

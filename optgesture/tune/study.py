@@ -14,6 +14,7 @@ storage tune in parallel.
 from __future__ import annotations
 
 import copy
+import functools
 import io
 import logging
 import math
@@ -27,7 +28,7 @@ import yaml
 
 from optgesture.errors import MissingExtraError, OptGestureError
 from optgesture.spec import LoadedSpec, spec_from_dict
-from optgesture.spec.load import read_yaml
+from optgesture.spec.load import read_yaml, set_key
 from optgesture.tune.objective import TERMS, score, terms_of
 
 log = logging.getLogger(__name__)
@@ -55,13 +56,9 @@ class Param:
     log: bool
 
 
-def _get(data: dict, dotted: str, default: float) -> float:
-    node: Any = data
-    for part in dotted.split("."):
-        if not isinstance(node, dict) or part not in node:
-            return default
-        node = node[part]
-    return float(node)
+def _current(loaded: LoadedSpec, key: str) -> float:
+    """The validated spec's value at a dotted key (defaults filled in)."""
+    return float(functools.reduce(getattr, key.split("."), loaded.spec))
 
 
 def search_space(loaded: LoadedSpec, overrides: list[str] | None = None) -> list[Param]:
@@ -75,13 +72,12 @@ def search_space(loaded: LoadedSpec, overrides: list[str] | None = None) -> list
         OptGestureError: an unknown name or a malformed range (the valid names listed).
 
     """
-    w = loaded.spec.optimization.weights
     space: dict[str, Param] = {}
     for name, (key, log_scale) in PARAMS.items():
         if name == "legibility":
             space[name] = Param(name, key, 0.0, 0.9, False)
             continue
-        v = float(getattr(w, name))
+        v = _current(loaded, key)
         lo, hi = (v / 10, v * 10) if v > 0 else (1e-3, 10.0)
         space[name] = Param(name, key, lo, hi, log_scale)
     for item in overrides or []:
@@ -114,19 +110,11 @@ def search_space(loaded: LoadedSpec, overrides: list[str] | None = None) -> list
     return list(space.values())
 
 
-def _set(data: dict, dotted: str, value: float) -> None:
-    parts = dotted.split(".")
-    node = data
-    for part in parts[:-1]:
-        node = node.setdefault(part, {})
-    node[parts[-1]] = value
-
-
 def snippet(params: dict[str, float], header: str) -> str:
     """The best weights as a YAML snippet to paste into a spec."""
     doc: dict = {}
     for name, value in params.items():
-        _set(doc, PARAMS[name][0], float(f"{value:.6g}"))
+        set_key(doc, PARAMS[name][0], float(f"{value:.6g}"))
     lines = [f"# {line}" for line in header.splitlines()]
     return "\n".join(lines) + "\n" + yaml.safe_dump(doc, sort_keys=True)
 
@@ -214,7 +202,7 @@ def tune(
     study = open_study(storage, name, seed)
     finished = (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.PRUNED)
     if not study.trials:
-        study.enqueue_trial({p.name: _get(data, p.key, _default(base, p)) for p in space})
+        study.enqueue_trial({p.name: _current(base, p.key) for p in space})
 
     def objective(trial: Any) -> float:
         from optgesture.pipeline import solve
@@ -222,7 +210,7 @@ def tune(
         values = {p.name: trial.suggest_float(p.name, p.low, p.high, log=p.log) for p in space}
         doc = copy.deepcopy(data)
         for p in space:
-            _set(doc, p.key, values[p.name])
+            set_key(doc, p.key, values[p.name])
         try:
             result = solve(spec_from_dict(doc, str(path), path.resolve().parent))
         except OptGestureError as exc:
@@ -269,12 +257,6 @@ def tune(
         snippet(dict(best.params), header),
         study,
     )
-
-
-def _default(base: LoadedSpec, p: Param) -> float:
-    if p.name == "legibility":
-        return float(base.spec.legibility.weight)
-    return float(getattr(base.spec.optimization.weights, p.name))
 
 
 def plot_study(study: Any, path: Path) -> Path:
