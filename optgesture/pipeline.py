@@ -40,6 +40,7 @@ from optgesture.spec import LoadedSpec, load_spec
 from optgesture.timing import TimedPath
 from optgesture.timing.checks import stroke_interval, timing_checks
 from optgesture.timing.phases import Schedule, schedule
+from optgesture.timing.smoothness import dimensionless_jerk
 from optgesture.verify import Report, verify_collisions
 
 log = logging.getLogger(__name__)
@@ -235,6 +236,7 @@ def _solve_once(loaded: LoadedSpec) -> Result:
     metrics.update(
         legibility_metrics(robot, audience, timed.times, timed.positions, plan.stroke, shape)
     )
+    metrics["dimensionless_jerk"] = dimensionless_jerk(timed.times, timed.positions)
     report = Report(tuple(checks), report.targets, metrics)
     log.info("%s: %s", loaded.name, report.summary())
     return Result(loaded, robot, obj, samples, goals, path, timed, report, audience, plan)

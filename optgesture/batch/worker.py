@@ -16,7 +16,6 @@ from typing import Any
 
 from optgesture.batch.sweep import Job
 from optgesture.errors import OptGestureError, RetimingError, SolveError
-from optgesture.timing.smoothness import dimensionless_jerk
 
 log = logging.getLogger(__name__)
 
@@ -60,7 +59,6 @@ def result_row(result: Any) -> dict[str, Any]:
         "minimal_duration_s": tm.minimal_duration,
         "requested_duration_s": tm.requested_duration,
         "duration_feasible": tm.duration_feasible,
-        "dimensionless_jerk": dimensionless_jerk(tm.times, tm.positions),
         "degraded": len(result.degradation),
         "failed_checks": " ".join(c.name for c in result.report.failures),
     }

@@ -25,7 +25,6 @@ from typing import Any
 
 from optgesture.assignments import parse_assignments
 from optgesture.errors import OptGestureError
-from optgesture.timing.smoothness import dimensionless_jerk
 
 TERMS = ("tracking", "legibility", "smoothness", "duration")
 FLOORS = {"tracking": 0.1, "legibility": 1e-3, "smoothness": 1.0, "duration": 0.01}
@@ -46,7 +45,7 @@ def terms_of(result: Any) -> dict[str, float]:
     return {
         "tracking": float(m["position_error_mean_mm"]),
         "legibility": float(m.get("fidelity", 0.0)),
-        "smoothness": dimensionless_jerk(result.timed.times, result.timed.positions),
+        "smoothness": float(m["dimensionless_jerk"]),
         "duration": float(fit),
     }
 
