@@ -55,7 +55,7 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from common import cache_folder, machine, print_machine, run_main  # noqa: E402 - benchmarks/common.py
+from common import cache_folder, machine, print_footer, run_main  # noqa: E402 - benchmarks/common.py
 
 from optgesture.batch import DaskBackend, Job, LocalPool, make_job, run_job  # noqa: E402
 from optgesture.batch.backends import Backend  # noqa: E402
@@ -496,12 +496,7 @@ def run(args: argparse.Namespace) -> None:
                 f"{'  (Dask 2nd pass, warm workers / pool steady state)':62s} {ratio:21.3f}x  "
                 f"{verdict(ratio >= floor)}"
             )
-    print()
-    print(
-        f"total benchmark time {time.perf_counter() - t_bench:.1f} s; load average at the "
-        f"end {os.getloadavg()[0]:.2f}"
-    )
-    print_machine(m)
+    print_footer(t_bench, m)
 
 
 def main(argv: list[str] | None = None) -> int:

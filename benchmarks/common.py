@@ -8,6 +8,7 @@ import os
 import platform
 import sys
 import tempfile
+import time
 import traceback
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
@@ -54,16 +55,20 @@ def run_main(main: Callable[[], int]) -> None:
     sys.exit(code)
 
 
-def machine(packages: Sequence[str]) -> dict[str, Any]:
-    """The CPU model (``/proc/cpuinfo``), core counts, Python, and some packages' versions."""
-    model = platform.processor() or platform.machine()
+def cpu_model() -> str:
+    """The CPU's model name from ``/proc/cpuinfo``, or "" where there is none."""
     try:
         for line in Path("/proc/cpuinfo").read_text().splitlines():
             if line.startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-                break
+                return line.split(":", 1)[1].strip()
     except OSError:
         pass
+    return ""
+
+
+def machine(packages: Sequence[str]) -> dict[str, Any]:
+    """The CPU model (``/proc/cpuinfo``), core counts, Python, and some packages' versions."""
+    model = cpu_model() or platform.processor() or platform.machine()
     try:
         usable = len(os.sched_getaffinity(0))
     except (AttributeError, OSError):
@@ -83,8 +88,19 @@ def machine(packages: Sequence[str]) -> dict[str, Any]:
     }
 
 
-def print_machine(m: dict[str, Any]) -> None:
-    """The closing ``machine:`` line of a benchmark's report."""
+def print_footer(started: float, m: dict[str, Any]) -> None:
+    """The closing lines of a report: total time, load, and the ``machine:`` line.
+
+    Args:
+        started: ``time.perf_counter()`` when the benchmark started.
+        m: :func:`machine`'s result.
+
+    """
+    print()
+    print(
+        f"total benchmark time {time.perf_counter() - started:.1f} s; load average at the "
+        f"end {os.getloadavg()[0]:.2f}"
+    )
     print(
         f"machine: {m['cpu']}, {m['cores']} cores ({m['usable']} usable); Python {m['python']}, "
         + ", ".join(f"{k} {x}" for k, x in m["versions"].items())

@@ -39,7 +39,7 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from common import cache_folder, machine, print_machine, run_main  # noqa: E402 - benchmarks/common.py
+from common import cache_folder, machine, print_footer, run_main  # noqa: E402 - benchmarks/common.py
 
 import optgesture  # noqa: E402
 from optgesture.errors import OptGestureError, SolveError  # noqa: E402
@@ -470,12 +470,7 @@ def run(args: argparse.Namespace, cache: str) -> None:
         "requires only the two hands' errors together to stay within 2 x tolerance + "
         "shortfall; the tracking check holds the free targets alone to verify.position_mm."
     )
-    print()
-    print(
-        f"total benchmark time {time.perf_counter() - t_bench:.1f} s; load average at the "
-        f"end {os.getloadavg()[0]:.2f}"
-    )
-    print_machine(m)
+    print_footer(t_bench, m)
 
 
 def main(argv: list[str] | None = None) -> int:

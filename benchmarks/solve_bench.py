@@ -43,7 +43,7 @@ ROOT = Path(__file__).resolve().parents[1]
 if str(ROOT) not in sys.path:
     sys.path.insert(0, str(ROOT))
 
-from common import cache_folder, run_main  # noqa: E402 - benchmarks/common.py
+from common import cache_folder, cpu_model, run_main  # noqa: E402 - benchmarks/common.py
 
 from optgesture.errors import OptGestureError, SolveError  # noqa: E402
 from optgesture.optimize.ik import solve_ik  # noqa: E402
@@ -494,14 +494,7 @@ def interleave(benches: dict[str, Any], repeats: int) -> dict[str, dict]:
 
 def machine() -> dict:
     """The machine and the library versions."""
-    model = ""
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                model = line.split(":", 1)[1].strip()
-                break
-    except OSError:
-        pass
+    model = cpu_model()
 
     def version(dist: str) -> str:
         try:
