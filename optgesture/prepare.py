@@ -217,15 +217,6 @@ def effector_sides(robot: Robot) -> np.ndarray:
     return np.array([(T.translation - sag.point) @ normal for T in robot.frame_poses(robot.rest)])
 
 
-def _separation(loaded: LoadedSpec, robot: Robot) -> float:
-    """The hands' minimum distance in the optimization, margin included [m]."""
-    opt = loaded.spec.optimization
-    dmin = robot.config.min_effector_distance
-    return (dmin if opt.min_effector_distance is None else opt.min_effector_distance) + (
-        opt.separation_margin
-    )
-
-
 def make_goals(loaded: LoadedSpec, robot: Robot, obj: PlacedObject, samples: Samples) -> GoalSet:
     """Group, order and orient the goals; check the knots and the arms' reach."""
     g, sag = loaded.spec.goals, robot.config.sagittal
@@ -234,6 +225,8 @@ def make_goals(loaded: LoadedSpec, robot: Robot, obj: PlacedObject, samples: Sam
         n = robot.n_effectors
         M = len(samples) // n
         manual, order = [[m * n + e for e in range(n)] for m in range(M)], list(range(M))
+    opt = loaded.spec.optimization  # the least distance the optimization keeps the hands at:
+    separation = opt.hand_distance(robot.config.min_effector_distance) + opt.separation_margin
     try:
         goals = build_goalset(
             samples,
@@ -246,7 +239,7 @@ def make_goals(loaded: LoadedSpec, robot: Robot, obj: PlacedObject, samples: Sam
             grouping=g.grouping,
             manual_tuples=manual,
             order=order,
-            separation=_separation(loaded, robot),
+            separation=separation,
         )
     except GoalError as exc:
         msg = str(exc)

@@ -150,8 +150,7 @@ def _retime_and_verify(
             rate=s.timing.rate,
             interpolation=s.timing.interpolation,
         )
-    dmin = s.optimization.min_effector_distance
-    dmin = robot.config.min_effector_distance if dmin is None else dmin
+    dmin = s.optimization.hand_distance(robot.config.min_effector_distance)
     report = verify(
         robot,
         timed.times,

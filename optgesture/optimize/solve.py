@@ -174,12 +174,7 @@ def optimize(
     builds = solvers_built()
     tr = get_transcription(robot, structure, options)
     built = solvers_built() > builds  # else a solver built earlier was reused
-    dmin = (
-        robot.config.min_effector_distance
-        if settings.min_effector_distance is None
-        else settings.min_effector_distance
-    )
-    dmin += settings.separation_margin
+    dmin = settings.hand_distance(robot.config.min_effector_distance) + settings.separation_margin
     weights = settings.weights.model_dump()
     weights["orientation"] *= robot.config.orientation_scale  # softer for 5-DoF arms
     p = pack_parameters(tr, goals.positions, _targets(goals, mode), weights, robot.rest, dmin)

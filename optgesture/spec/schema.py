@@ -204,6 +204,10 @@ class OptimizationSpec(_Strict):
     avoid_collisions: bool = True
     collision_distance: Annotated[float, Field(ge=0, le=0.2), _NO_BOOL] = 0.015
 
+    def hand_distance(self, robot_default: float) -> float:
+        """The minimum distance between end-effectors [m]: this spec's, else the robot's."""
+        return robot_default if self.min_effector_distance is None else self.min_effector_distance
+
 
 class WordSpec(_Strict):
     """One word of the utterance, as a TTS engine reports its boundaries.
