@@ -225,7 +225,7 @@ def make_goals(loaded: LoadedSpec, robot: Robot, obj: PlacedObject, samples: Sam
         n = robot.n_effectors
         M = len(samples) // n
         manual, order = [[m * n + e for e in range(n)] for m in range(M)], list(range(M))
-    opt = loaded.spec.optimization  # the least distance the optimization keeps the hands at:
+    opt = loaded.spec.optimization  # [m] how far apart the optimization keeps the hands:
     separation = opt.hand_distance(robot.config.min_effector_distance) + opt.separation_margin
     try:
         goals = build_goalset(

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
 from typing import Annotated
 
 import typer
@@ -40,9 +39,6 @@ def check(
     from optgesture.robot.check import check_robot
 
     _setup_logging(verbose)
-    p = Path(config)
-    if p.suffix in (".yaml", ".yml") and not p.is_file():
-        raise _bad_input(f"{config}: robot config file not found")
     try:
         with _cli.err.status(f"checking {config} (sampling {samples} configurations per arm) ..."):
             res = check_robot(config, samples, margin)
