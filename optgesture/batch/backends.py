@@ -18,8 +18,8 @@ from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wai
 from concurrent.futures.process import BrokenProcessPool
 
 from optgesture.batch.sweep import Job
-from optgesture.batch.worker import Outcome, run_job
-from optgesture.errors import MissingExtraError, SchedulerError
+from optgesture.batch.worker import Outcome, describe, run_job
+from optgesture.errors import MissingExtraError, SchedulerError, first_line
 
 log = logging.getLogger(__name__)
 
@@ -33,11 +33,6 @@ DASK_INSTALL = 'pip install "optgesture[batch]"  (or: pip install "dask[distribu
 def _crashed(job: Job, why: str) -> Outcome:
     row = {"name": job.name, "digest": job.digest, "source": job.source}
     return Outcome({**row, "status": "error", "message": why})
-
-
-def _one_line(exc: BaseException) -> str:
-    text = str(exc).splitlines()[0] if str(exc) else ""
-    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
 
 
 class Backend(ABC):
@@ -71,7 +66,7 @@ class InProcess(Backend):
             try:
                 outcome = fn(job)
             except Exception as exc:  # run_job never raises; another task might
-                outcome = _crashed(job, _one_line(exc))
+                outcome = _crashed(job, describe(exc))
             yield job, outcome
 
 
@@ -119,7 +114,7 @@ class LocalPool(Backend):
             log.warning("%s: the worker process died while solving it", job.name)
             return _crashed(job, "the worker process died while solving it")
         except Exception as exc:  # the task raised, or its outcome did not pickle
-            return _crashed(job, _one_line(exc))
+            return _crashed(job, describe(exc))
 
     def _drain(self, queue: list[Job], fn: Task) -> Iterator[tuple[Job, Outcome]]:
         assert self._pool is not None
@@ -138,7 +133,7 @@ class LocalPool(Backend):
                     broken.append(job)
                     continue
                 except Exception as exc:  # the task raised, or its outcome did not pickle
-                    outcome = _crashed(job, _one_line(exc))
+                    outcome = _crashed(job, describe(exc))
                 yield job, outcome
             if broken:
                 suspects = broken + list(flight.values())
@@ -193,8 +188,9 @@ class DaskBackend(Backend):
         except (OSError, TimeoutError) as exc:
             self.close()
             where = scheduler or "a LocalCluster"
-            first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-            raise SchedulerError(f"cannot reach the Dask scheduler at {where}: {first}") from None
+            raise SchedulerError(
+                f"cannot reach the Dask scheduler at {where}: {first_line(exc)}"
+            ) from None
         info = self._client.scheduler_info()
         self.workers = max(1, len(info.get("workers", {})))
 
@@ -220,7 +216,7 @@ class DaskBackend(Backend):
             try:
                 outcome = fut.result()
             except Exception as exc:  # KilledWorker, a lost connection, the task raised
-                outcome = _crashed(job, f"the Dask task failed: {_one_line(exc)}")
+                outcome = _crashed(job, f"the Dask task failed: {describe(exc)}")
             fut.release()
             yield job, outcome
             if queue:

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from optgesture.batch.sweep import Job
-from optgesture.errors import OptGestureError, RetimingError, SolveError
+from optgesture.errors import OptGestureError, RetimingError, SolveError, first_line
 
 log = logging.getLogger(__name__)
 
@@ -36,6 +36,13 @@ class Outcome:
 
     row: dict[str, Any]
     files: dict[str, str] = field(default_factory=dict)
+
+
+def describe(exc: BaseException) -> str:
+    """``Type: first line``: an unexpected exception, in one line of a row."""
+    text = first_line(exc)
+    name = type(exc).__name__
+    return name if text == name else f"{name}: {text}"
 
 
 def result_row(result: Any) -> dict[str, Any]:
@@ -79,15 +86,11 @@ def run_job(job: Job) -> Outcome:
     try:
         result = solve(job.loaded())
     except (SolveError, RetimingError) as exc:
-        row.update(status="failed", message=str(exc).splitlines()[0])
+        row.update(status="failed", message=first_line(exc))
     except OptGestureError as exc:
-        row.update(status="invalid", message=str(exc).splitlines()[0])
+        row.update(status="invalid", message=first_line(exc))
     except Exception as exc:  # isolate the batch from any bug in one problem
-        row.update(
-            status="error",
-            message=f"{type(exc).__name__}: {exc}".splitlines()[0],
-            traceback=traceback.format_exc(limit=20),
-        )
+        row.update(status="error", message=describe(exc), traceback=traceback.format_exc(limit=20))
     else:
         status = "verified" if result.verified else "unverified"
         name = VERIFIED_FILE if result.verified else UNVERIFIED_FILE

@@ -26,7 +26,7 @@ from typing import Any
 
 import yaml
 
-from optgesture.errors import MissingExtraError, OptGestureError
+from optgesture.errors import MissingExtraError, OptGestureError, first_line
 from optgesture.spec import LoadedSpec, spec_from_dict
 from optgesture.spec.load import read_yaml, set_key
 from optgesture.tune.objective import TERMS, score, terms_of
@@ -161,8 +161,9 @@ def open_study(storage: str | None, name: str, seed: int) -> Any:
             load_if_exists=True,
         )
     except Exception as exc:  # SQLAlchemy's errors, a bad URL
-        first = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise OptGestureError(f"cannot open the Optuna storage {storage}: {first}") from None
+        raise OptGestureError(
+            f"cannot open the Optuna storage {storage}: {first_line(exc)}"
+        ) from None
 
 
 def tune(
