@@ -26,6 +26,7 @@ import copy
 import hashlib
 import itertools
 import json
+import math
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -175,9 +176,7 @@ def expand_sweep(path: Path, data: dict[str, Any], limit: int | None = None) -> 
         raise SweepError(source, "sweep.grid", "must map at least one spec key to its values")
     axes = [_axis(source, str(k), v) for k, v in grid.items()]
     keys = [str(k) for k in grid]
-    total = 1
-    for a in axes:
-        total *= len(a)
+    total = math.prod(len(a) for a in axes)
     own = block.get("limit")
     if own is not None and (not isinstance(own, int) or isinstance(own, bool) or own < 1):
         raise SweepError(source, "sweep.limit", f"must be a positive integer, got {own!r}")
