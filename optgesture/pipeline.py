@@ -104,11 +104,16 @@ class Result:
         return self.timed.knot_times[self.path.knot_of_tuple]
 
 
-def solve(spec: LoadedSpec | str | Path) -> Result:
+def solve(spec: LoadedSpec | str | Path, initial: np.ndarray | None = None) -> Result:
     """Solve a gesture problem: optimize, retime and verify.
 
     Args:
         spec: a loaded spec or the path of a spec file.
+        initial: (K, nv) joint angles at the knots to start the optimization from, overriding
+            ``optimization.warm_start`` [rad] (a batch passes a similar problem's solution,
+            :mod:`optgesture.batch.warm`); ignored where the knots' shape differs (after a
+            degradation step, say). The result's ``path.stats["warm_start"]`` says ``given``
+            where it was used.
 
     Returns:
         The result; check ``result.verified`` before using the trajectory.
@@ -128,7 +133,7 @@ def solve(spec: LoadedSpec | str | Path) -> Result:
     discarded = {"iterations": 0, "solve_time": 0.0}  # the Ipopt work of degraded attempts
     while True:
         try:
-            result = _solve_once(loaded)
+            result = _solve_once(loaded, initial)
         except (UnreachableTargetsError, SolveError) as exc:
             _count(discarded, getattr(exc, "stats", None) or {})
             kind = "workspace" if isinstance(exc, UnreachableTargetsError) else "limits"
@@ -170,7 +175,7 @@ def _degrade(loaded: LoadedSpec, original: LoadedSpec, kind: str, why: str):
     )
 
 
-def _solve_once(loaded: LoadedSpec) -> Result:
+def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result:
     """One solve of one spec: every stage, verification included (no degradation)."""
     s = loaded.spec
     speech = speech_of(loaded)
@@ -207,7 +212,16 @@ def _solve_once(loaded: LoadedSpec) -> Result:
             rows, worst, _ = sight_rows(robot, audience, X, stroke_knots)
             return rows, worst
 
-    path, timed, report = solve_with_retries(loaded, robot, goals, step, image, sight)
+    if initial is not None and np.shape(initial) != (K_all, robot.nv):
+        log.info(
+            "%s: the initial guess is %s, not (%d, %d); not used",
+            loaded.name,
+            np.shape(initial),
+            K_all,
+            robot.nv,
+        )
+        initial = None
+    path, timed, report = solve_with_retries(loaded, robot, goals, step, image, sight, initial)
     target_times = timed.knot_times[path.knot_of_tuple]
     plan = schedule(
         timed,

@@ -38,6 +38,7 @@ def solve_with_retries(
     step: np.ndarray | None,
     image: ImageTerm | None = None,
     sight: Callable[[np.ndarray], tuple[dict, float]] | None = None,
+    initial: np.ndarray | None = None,
 ) -> tuple[JointPath, TimedPath, Report]:
     """Optimize, retime, verify; re-solve while what failed between knots can be tightened.
 
@@ -47,13 +48,17 @@ def solve_with_retries(
     the matching margin widened (a parameter or a bound: the same NLP, no rebuild): the
     separation margin doubled, the limit margin grown by twice the overshoot. The third
     attempt also constrains the separation half-way between knots. Every attempt is recorded
-    in ``path.stats["attempts"]``.
+    in ``path.stats["attempts"]``. ``initial`` (K, nv) [rad], if given, is the first attempt's
+    initial guess instead of ``optimization.warm_start`` (not with the sequential planner,
+    which holds the other arms at its initial guess).
     """
     opt = loaded.spec.optimization
     phases = loaded.spec.timing.phases
     midpoints = False
     attempts: list[dict] = []
-    previous = None
+    # the sequential planner holds the other arms at its initial guess: not a mere warm start
+    given = initial is not None and opt.planner != "sequential"
+    previous = np.asarray(initial, float) if given else None
     for attempt in range(1, MAX_ATTEMPTS + 1):
         avoid = opt.avoid_collisions and loaded.spec.verify.collisions != "off"
         if opt.planner == "sequential":
@@ -91,6 +96,7 @@ def solve_with_retries(
                 "limit_margin": opt.limit_margin,
                 "midpoints": midpoints,
                 "iterations": path.stats["iterations"],
+                "warm_start": path.stats.get("warm_start"),
                 "solve_time": path.stats["solve_time"],
                 "failed": [c.name for c in report.failures],
             }

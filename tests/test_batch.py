@@ -125,7 +125,7 @@ def test_unexpected_error_is_a_row_not_a_crash(jobs, tmp_path, monkeypatch):
     assert summary.rows[0]["status"] == "error"
     assert summary.rows[0]["message"] == "RuntimeError: boom"
 
-    def bug(loaded):
+    def bug(loaded, initial=None):
         raise ZeroDivisionError("a bug in one problem")
 
     monkeypatch.setattr("optgesture.pipeline.solve", bug)

@@ -50,6 +50,17 @@ def test_dry_run_lists_the_grid_and_writes_nothing(tmp_path):
     assert not out.exists()
 
 
+def test_dry_run_names_the_anchors(tmp_path):
+    result = invoke("batch", GRID, PROBLEMS / "pr2_box_outline.yaml", "--dry-run",
+                    "--warm-start", "anchor", "-o", tmp_path / "out")  # fmt: skip
+    assert result.exit_code == 0, result.output
+    lines = result.stdout.splitlines()[:-1]
+    first = "ball.size-0.26.duration-4.orientation-1"
+    assert lines[0].startswith(f"{first} (anchor)")
+    assert all(f"(from {first})" in ln for ln in lines[1:12])
+    assert lines[12].startswith("pr2_box_outline (anchor)")
+
+
 @pytest.mark.parametrize(
     "args, mentions",
     [
@@ -60,6 +71,8 @@ def test_dry_run_lists_the_grid_and_writes_nothing(tmp_path):
         ([str(PROBLEMS / "pr2_ball.yaml"), "--scheduler", "tcp://x:1", "--cluster", "local"],
          ["not both"]),
         ([str(PROBLEMS / "pr2_ball.yaml"), "--cluster", "slurm"], ["valid clusters are: local"]),
+        ([str(GRID), "--warm-start", "nearest"],
+         ["unknown warm start 'nearest'", "valid choices are: off, anchor"]),
     ],
 )  # fmt: skip
 def test_batch_bad_input(tmp_path, args, mentions):

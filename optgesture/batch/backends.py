@@ -96,13 +96,24 @@ class LocalPool(Backend):
         self._pool = self._new_pool()
 
     def run(self, jobs: Iterable[Job], fn: Task = run_job) -> Iterator[tuple[Job, Outcome]]:
-        """Yield each job with its outcome as it finishes."""
+        """Yield each job with its outcome as it finishes.
+
+        The pool is started at the first call and kept for the next (a batch's warm-started
+        problems run after their anchors, on the same workers and their built solvers) until
+        :meth:`close`, or until a run is abandoned (interrupted).
+        """
         queue = list(jobs)[::-1]
-        self._pool = self._new_pool()
+        if not queue:
+            return
+        if self._pool is None:
+            self._pool = self._new_pool()
+        done = False
         try:
             yield from self._drain(queue, fn)
+            done = True
         finally:
-            self.close()
+            if not done:
+                self.close()
 
     def _alone(self, job: Job, fn: Task) -> Outcome:
         """Run a suspect by itself: if the pool breaks now, this job broke it."""

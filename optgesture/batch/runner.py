@@ -4,18 +4,21 @@ Output folder layout::
 
     DIR/index.csv               one row per problem, in the batch's order (rebuilt each run)
     DIR/<name>/trajectory.json  (or trajectory.unverified.json) the problem's trajectory
+    DIR/<name>/knots.json       its joint angles at the knots (a warm start for others)
     DIR/<name>/row.json         its index row: written last, it marks the problem finished
 
 Every file is written to a temporary file and renamed, and ``row.json`` only after the
 trajectory: a batch killed at any moment leaves finished problems complete and nothing
 half-written. Running the same batch again skips the problems whose ``row.json`` holds the
 same spec digest (``retry_failed`` also re-runs those that did not verify); a problem whose
-spec changed is solved again.
+spec changed is solved again. With ``warm_start="anchor"`` (:mod:`optgesture.batch.warm`),
+the groups' anchors run first and the other problems start from their anchor's knots.
 """
 
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import json
 import logging
 import os
@@ -29,6 +32,7 @@ from typing import Any
 from optgesture.batch.backends import Backend, Task
 from optgesture.batch.index import write_index
 from optgesture.batch.sweep import Job
+from optgesture.batch.warm import KNOTS_FILE, MODES, anchors, depend, parse_knots, read_knots
 from optgesture.batch.worker import UNVERIFIED_FILE, VERIFIED_FILE, Outcome, run_job
 from optgesture.errors import OptGestureError
 from optgesture.io.atomic import write_atomic
@@ -113,6 +117,15 @@ def finished_row(folder: Path, job: Job, retry_failed: bool = False) -> dict[str
     return row
 
 
+def _is_finished(folder: Path, job: Job, retry_failed: bool, anchor: bool) -> dict | None:
+    """:func:`finished_row`; an anchor's solution also needs its knots (its dependents')."""
+    row = finished_row(folder, job, retry_failed)
+    if row is not None and anchor and row.get("trajectory"):
+        if read_knots(folder / job.name) is None:
+            return None
+    return row
+
+
 def write_outcome(folder: Path, outcome: Outcome) -> None:
     """Write a job's files, then its row (atomically, in that order)."""
     target = folder / outcome.row["name"]
@@ -127,6 +140,26 @@ def write_outcome(folder: Path, outcome: Outcome) -> None:
     write_atomic(target / ROW_FILE, json.dumps(row, indent=1, default=str) + "\n")
 
 
+def plan_warm_start(jobs: list[Job], warm_start: str) -> tuple[list[Job], set[str]]:
+    """The jobs as they run (warm-started ones depend on their anchor), and the anchors' names.
+
+    Raises:
+        OptGestureError: an unknown ``warm_start`` (the valid ones listed).
+
+    """
+    if warm_start not in MODES:
+        raise OptGestureError(
+            f"unknown warm start '{warm_start}'; valid choices are: {', '.join(MODES)}"
+        )
+    if warm_start == "off":
+        return list(jobs), set()
+    anchor_of = anchors(jobs)
+    planned = [
+        job if anchor_of[job.name] is job else depend(job, anchor_of[job.name]) for job in jobs
+    ]
+    return planned, {a.name for a in anchor_of.values()}
+
+
 def run_batch(
     jobs: list[Job],
     folder: Path,
@@ -135,6 +168,7 @@ def run_batch(
     on_start: Callable[[int, int], None] | None = None,
     on_outcome: Callable[[Job, Outcome], None] | None = None,
     task: Task = run_job,
+    warm_start: str = "off",
 ) -> Summary:
     """Run a batch into a folder.
 
@@ -146,19 +180,25 @@ def run_batch(
         on_start: called with (problems to run, problems skipped) before the first runs.
         on_outcome: called as each problem finishes (progress bars).
         task: what a worker does with a job (a module-level function, so that it pickles).
+        warm_start: ``off``, or ``anchor``: each group's first problem runs first, the others
+            start from its knots (:mod:`optgesture.batch.warm`).
 
     Returns:
         The summary; the index is written even when the run is interrupted.
 
+    Raises:
+        OptGestureError: an unknown ``warm_start``, or the folder is not writable.
+
     """
     t0 = time.perf_counter()
+    jobs, is_anchor = plan_warm_start(jobs, warm_start)
     check_writable(folder)
     if remove_partial(folder):
         log.info("removed the temporary files of an interrupted run")
     rows: dict[str, dict[str, Any]] = {}
     todo: list[Job] = []
     for job in jobs:
-        row = finished_row(folder, job, retry_failed)
+        row = _is_finished(folder, job, retry_failed, job.name in is_anchor)
         if row is None:
             todo.append(job)
         else:
@@ -167,13 +207,30 @@ def run_batch(
     if on_start is not None:
         on_start(len(todo), len(rows))
     log.info("%d problems to run, %d finished earlier", len(todo), len(rows))
-    try:
-        for job, outcome in backend.run(todo, task):
+    knots: dict[str, Any] = {}
+
+    def run(part: list[Job]) -> None:
+        if not part:
+            return
+        for job, outcome in backend.run(part, task):
             write_outcome(folder, outcome)
             rows[job.name] = outcome.row
             summary.ran.append(job.name)
+            if job.name in is_anchor:
+                knots[job.name] = parse_knots(outcome.files.get(KNOTS_FILE, ""))
             if on_outcome is not None:
                 on_outcome(job, outcome)
+
+    def warmed(job: Job) -> Job:
+        if job.warm_from is None:
+            return job
+        if job.warm_from not in knots:  # finished in an earlier run
+            knots[job.warm_from] = read_knots(folder / job.warm_from)
+        return dataclasses.replace(job, initial=knots[job.warm_from])
+
+    try:
+        run([j for j in todo if j.name in is_anchor])
+        run([warmed(j) for j in todo if j.name not in is_anchor])
     finally:
         summary.rows = [rows[j.name] for j in jobs if j.name in rows]
         summary.index = write_index(folder / INDEX_FILE, summary.rows)

@@ -28,9 +28,11 @@ import itertools
 import json
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from optgesture.errors import SpecError, SweepError
 from optgesture.spec import LoadedSpec, spec_from_dict
@@ -51,6 +53,9 @@ class Job:
         base_dir: folder that relative paths in the spec start from.
         digest: hash of the spec and its folder: a finished output with another digest is
             stale and is solved again.
+        warm_from: the name of the job whose solution this one starts from
+            (:mod:`optgesture.batch.warm`), or None.
+        initial: that solution's (K, nv) joint angles at the knots [rad], or None.
 
     """
 
@@ -59,6 +64,8 @@ class Job:
     source: str
     base_dir: str
     digest: str
+    warm_from: str | None = None
+    initial: np.ndarray | None = field(default=None, compare=False, repr=False)
 
     def loaded(self) -> LoadedSpec:
         """The validated spec (raises :class:`SpecError` naming the source and key)."""

@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from optgesture.batch.sweep import Job
+from optgesture.batch.warm import KNOTS_FILE, knots_text
 from optgesture.errors import OptGestureError, RetimingError, SolveError, first_line
 
 log = logging.getLogger(__name__)
@@ -62,6 +63,8 @@ def result_row(result: Any) -> dict[str, Any]:
         # the time to build the solver when this problem built it; 0 when it reused one
         "build_time_s": st.get("build_time") if st.get("solver_built", True) else 0.0,
         "solver_reused": not st.get("solver_built", True),
+        # the first attempt's initial guess: rest, ik, or given (a batch's warm start)
+        "warm_start": st.get("attempts", [{}])[0].get("warm_start", st.get("warm_start")),
         "duration_s": tm.duration,
         "minimal_duration_s": tm.minimal_duration,
         "requested_duration_s": tm.requested_duration,
@@ -82,9 +85,11 @@ def run_job(job: Job) -> Outcome:
 
     t0 = time.perf_counter()
     row: dict[str, Any] = {"name": job.name, "digest": job.digest, "source": job.source}
+    if job.warm_from is not None:
+        row["warm_from"] = job.warm_from
     files: dict[str, str] = {}
     try:
-        result = solve(job.loaded())
+        result = solve(job.loaded(), initial=job.initial)
     except (SolveError, RetimingError) as exc:
         row.update(status="failed", message=first_line(exc))
     except OptGestureError as exc:
@@ -98,5 +103,6 @@ def run_job(job: Job) -> Outcome:
         row.update(result_row(result))
         row["trajectory"] = name
         files[name] = to_dict_text(result)
+        files[KNOTS_FILE] = knots_text(result.path.angles)
     row["wall_time_s"] = time.perf_counter() - t0
     return Outcome(row, files)

@@ -58,6 +58,15 @@ def batch(
     jit: Annotated[
         bool, typer.Option("--jit", help="Compile each NLP structure to C (cached on disk).")
     ] = False,
+    warm_start: Annotated[
+        str,
+        typer.Option(
+            "--warm-start",
+            help="'anchor': each group's first problem runs first; the others of its group "
+            "(same robot, object, targets, knots) start from its solution. 'off': each "
+            "starts from its spec's warm_start.",
+        ),
+    ] = "off",
     verbose: Verbose = 0,
 ) -> None:
     """Solve many problems; write OUTPUT/<name>/trajectory.json and OUTPUT/index.csv.
@@ -67,19 +76,24 @@ def batch(
     """
     from optgesture.batch import collect, make_backend, run_batch
     from optgesture.batch.jobs import with_jit
-    from optgesture.batch.runner import check_writable, finished_row
+    from optgesture.batch.runner import check_writable, finished_row, plan_warm_start
 
     _setup_logging(verbose)
     try:
         todo = collect(specs, max_problems)
         if jit:
             todo = with_jit(todo)
+        planned, anchors = plan_warm_start(todo, warm_start)
     except OptGestureError as exc:
         raise _bad_input(exc) from None
     if dry_run:
-        for job in todo:
+        for job in planned:
             done = finished_row(output, job, retry_failed) is not None
             mark = " (finished)" if done else ""
+            if job.warm_from is not None:
+                mark += f" (from {job.warm_from})"
+            elif job.name in anchors and len(anchors) < len(planned):
+                mark += " (anchor)"
             where = job.source.split(" [")[0]
             _cli.out.print(
                 f"{escape(job.name)}{mark}  [dim]({escape(where)})[/]",
@@ -120,7 +134,9 @@ def batch(
 
     try:
         with backend, progress:
-            summary = run_batch(todo, output, backend, retry_failed, on_start, on_outcome)
+            summary = run_batch(
+                todo, output, backend, retry_failed, on_start, on_outcome, warm_start=warm_start
+            )
     except KeyboardInterrupt:
         _cli.err.print("interrupted: finished problems are kept; run the batch again to go on")
         raise typer.Exit(130) from None

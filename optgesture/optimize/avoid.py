@@ -143,7 +143,9 @@ def avoid_collisions(
             1e3 * more_worst,
         )
     first_time, first_iter = stats["solve_time"], stats["iterations"]
+    first_guess = stats.get("warm_start")
     stats.update(path.stats)  # status and objective of the last solve
+    stats["warm_start"] = first_guess  # the re-solves start from the last solution
     stats["collision_iterations"] = iterations
     stats["collision_failure"] = failed
     if extra is not None:
