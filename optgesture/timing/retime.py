@@ -167,9 +167,10 @@ def retime(
     tau = max(length / float(np.linalg.norm(vmax)), math.sqrt(length / float(np.linalg.norm(amax))))
     vunit, aunit = vmax * (tau / length), amax * (tau**2 / length)
 
+    key = (q.tobytes(), params.tobytes(), interpolation, vunit.tobytes(), aunit.tobytes())
     scale = 1.0
     for attempt in range(MAX_ATTEMPTS):
-        sd = _toppra_velocities(path, vunit * scale, aunit * scale) / tau
+        sd = _memo_velocities(key, scale, path, vunit, aunit) / tau
         minimal = float(grid_times(path.gridpoints, sd)[-1])
         feasible = requested is None or requested >= minimal * (1.0 - DURATION_TOLERANCE)
         total = minimal
@@ -241,6 +242,31 @@ def _validate(
 def _n_grid(n_knots: int) -> int:
     """Target number of TOPP-RA grid intervals for a path with ``n_knots`` knots."""
     return GRID_BASE + GRID_PER_KNOT * n_knots
+
+
+_SD_CACHE: dict[tuple, np.ndarray] = {}
+SD_CACHE_SIZE = 16
+
+
+def _memo_velocities(
+    key: tuple, scale: float, path: KnotPath, vunit: np.ndarray, aunit: np.ndarray
+) -> np.ndarray:
+    """:func:`_toppra_velocities` at the limits ``(vunit, aunit) * scale``, remembered.
+
+    The phases time the stroke twice (its optimum, for the shares of a requested duration,
+    then the stroke itself) and re-time every piece when one of them is rescaled: the same
+    path at the same limits, whose TOPP-RA velocities are kept for the last 16 paths (the
+    key is the knots, their parameters, the interpolation and the limits, byte for byte).
+    """
+    full = (*key, scale)
+    sd = _SD_CACHE.get(full)
+    if sd is None:
+        if len(_SD_CACHE) >= SD_CACHE_SIZE:
+            _SD_CACHE.pop(next(iter(_SD_CACHE)))
+        sd = _toppra_velocities(path, vunit * scale, aunit * scale)
+        sd.flags.writeable = False  # shared by every caller
+        _SD_CACHE[full] = sd
+    return sd
 
 
 def _toppra_velocities(path: KnotPath, vlim: np.ndarray, alim: np.ndarray) -> np.ndarray:
