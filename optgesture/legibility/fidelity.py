@@ -72,11 +72,18 @@ def fidelity(viewer: Viewer, path: np.ndarray, shape: np.ndarray) -> float:
     return float(0.5 * (d_ab + d_ba) / max(size, 1e-12))
 
 
+def thin_rows(n: int, most: int = MAX_PATH) -> np.ndarray:
+    """The indices of the rows :func:`thin` keeps of ``n`` rows."""
+    if n <= most:
+        return np.arange(n)
+    return np.linspace(0, n - 1, most).round().astype(int)
+
+
 def thin(points: np.ndarray, most: int = MAX_PATH) -> np.ndarray:
     """At most ``most`` evenly spaced rows of ``points``."""
     if len(points) <= most:
         return points
-    return points[np.linspace(0, len(points) - 1, most).round().astype(int)]
+    return points[thin_rows(len(points), most)]
 
 
 def audience_fidelity(

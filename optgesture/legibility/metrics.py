@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from optgesture.legibility.fidelity import audience_fidelity, thin
+from optgesture.legibility.fidelity import audience_fidelity, thin_rows
 from optgesture.legibility.viewers import Audience
-from optgesture.legibility.visibility import hand_visibility
+from optgesture.legibility.visibility import views_visibility
 from optgesture.robot.model import Robot
 
 VISIBILITY_RATE = 50.0  # [Hz] samples of the stroke that are ray-tested
@@ -40,15 +40,18 @@ def legibility_metrics(
     t = np.asarray(times, float)
     inside = (t >= stroke[0] - 1e-9) & (t <= stroke[1] + 1e-9)
     A = np.asarray(angles, float)[inside]
-    hands = robot.effector_positions(thin(A))
+    span = max(stroke[1] - stroke[0], 1e-9)
+    step = max(1, int(round(len(A) / (span * VISIBILITY_RATE))))
+    # the hands once at the union of the fidelity's (thinned) and the ray tests' samples
+    fid, vis = thin_rows(len(A)), np.arange(0, len(A), step)
+    rows = np.union1d(fid, vis)
+    H = robot.effector_positions(A[rows])
+    hands, Hv = H[np.searchsorted(rows, fid)], H[np.searchsorted(rows, vis)]
     combined, per = audience_fidelity(audience, hands, shape)
     out = {"fidelity": combined}
     out.update({f"fidelity_viewer_{i}": f for i, f in enumerate(per)})
-    span = max(stroke[1] - stroke[0], 1e-9)
-    step = max(1, int(round(len(A) / (span * VISIBILITY_RATE))))
-    Av = A[::step]
-    Hv = robot.effector_positions(Av)
-    seen = np.array([hand_visibility(robot, Av, v.eye, Hv).mean(axis=0) for v in audience.viewers])
+    eyes = [v.eye for v in audience.viewers]
+    seen = views_visibility(robot, A[vis], eyes, Hv).mean(axis=1)  # (V, n)
     for e, name in enumerate(robot.effector_names):
         out[f"visible_{name}"] = audience.reduce(seen[:, e], worst="min")
         for i in range(len(audience.viewers)):

@@ -50,13 +50,17 @@ class View:
     distinct: float
 
 
+@functools.lru_cache(maxsize=1)
 def _directions() -> np.ndarray:
+    """(13, 3) the fixed candidates: unit directions of a cube's faces, edges and corners."""
     out = []
     for v in np.array(np.meshgrid([-1, 0, 1], [-1, 0, 1], [-1, 0, 1])).reshape(3, -1).T:
         if np.any(v) and tuple(-v) not in {tuple(o) for o in out}:
             out.append(v)
     d = np.array(out, float)
-    return d / np.linalg.norm(d, axis=1, keepdims=True)
+    d /= np.linalg.norm(d, axis=1, keepdims=True)
+    d.flags.writeable = False  # cached: shared by every caller
+    return d
 
 
 def _basis(d: np.ndarray, up: np.ndarray = UP) -> np.ndarray:
@@ -93,12 +97,27 @@ def _normalized(img: np.ndarray) -> np.ndarray:
     return out
 
 
-def _iou(a: np.ndarray, b: np.ndarray) -> float:
-    best = 0.0
-    for f in (a, a[::-1], a[:, ::-1], a[::-1, ::-1], a.T, a.T[::-1], a.T[:, ::-1], a.T[::-1, ::-1]):
-        union = np.logical_or(f, b).sum()
-        best = max(best, np.logical_and(f, b).sum() / union if union else 0.0)
-    return float(best)
+def _flips(img: np.ndarray) -> np.ndarray:
+    """(8, P, P) the image under the four axis flips, and transposed."""
+    a, t = img, img.T
+    return np.stack([a, a[::-1], a[:, ::-1], a[::-1, ::-1], t, t[::-1], t[:, ::-1], t[::-1, ::-1]])
+
+
+def _likeness(img: np.ndarray, refs: np.ndarray) -> float:
+    """The largest intersection over union of a normalized silhouette's flips with refs.
+
+    Args:
+        img: (P, P) the normalized silhouette.
+        refs: (R, P, P) normalized reference silhouettes (0 when R is 0).
+
+    """
+    if len(refs) == 0:
+        return 0.0
+    flips = _flips(img)[:, None]  # (8, 1, P, P)
+    inter = np.logical_and(flips, refs).sum(axis=(2, 3))  # (8, R)
+    union = np.logical_or(flips, refs).sum(axis=(2, 3))
+    iou = np.where(union > 0, inter / np.maximum(union, 1), 0.0)
+    return float(max(iou.max(), 0.0))
 
 
 def _points(mesh: trimesh.Trimesh) -> tuple[np.ndarray, float]:
@@ -119,15 +138,77 @@ def _references() -> dict[str, list[np.ndarray]]:
     return out
 
 
+@functools.lru_cache(maxsize=16)
+def _reference_stack(exclude: str | None) -> np.ndarray:
+    """(R, P, P) the references but those of ``exclude``."""
+    refs = [img for name, imgs in _references().items() if name != exclude for img in imgs]
+    out = np.array(refs, dtype=bool).reshape(-1, PIXELS, PIXELS)
+    out.flags.writeable = False  # cached: shared by every caller
+    return out
+
+
+def _score(pts: np.ndarray, r: float, d: np.ndarray, refs: np.ndarray) -> tuple[int, float]:
+    """A candidate view's silhouette area [pixels] and distinctness [-]."""
+    img = silhouette(pts, d, r)
+    return img.sum(), 1.0 - _likeness(_normalized(img), refs)
+
+
+@dataclass(frozen=True)
+class _Fixed:
+    """A mesh's surface samples, and the scores of the fixed candidates, :func:`_directions`.
+
+    Attributes:
+        points: (N, 3) surface samples and vertices, about the bounds' centre [m].
+        radius: the radius of the silhouettes' square [m].
+        areas: per fixed candidate, its silhouette's area [pixels].
+        distinct: per fixed candidate, 1 - its likeness to the references [-].
+
+    """
+
+    points: np.ndarray
+    radius: float
+    areas: tuple
+    distinct: tuple
+
+
+def _digest(mesh: trimesh.Trimesh) -> str:
+    """A mesh's identity: the hash of its vertices and faces."""
+    return hashlib.sha256(
+        np.ascontiguousarray(mesh.vertices, float).tobytes()
+        + np.ascontiguousarray(mesh.faces, np.int64).tobytes()
+    ).hexdigest()
+
+
 _CACHE: dict[tuple, View] = {}
+_FIXED: dict[tuple, _Fixed] = {}
 CACHE_SIZE = 64
+
+
+def _remember(cache: dict, key: tuple, value: object) -> None:
+    """Keep a value, dropping the oldest once the cache holds :data:`CACHE_SIZE`."""
+    if len(cache) >= CACHE_SIZE:
+        cache.pop(next(iter(cache)))
+    cache[key] = value
+
+
+def _fixed(mesh: trimesh.Trimesh, exclude: str | None, digest: str) -> _Fixed:
+    """The fixed candidates' scores of a mesh (kept per mesh digest and ``exclude``)."""
+    key = (digest, exclude)
+    if key not in _FIXED:
+        pts, r = _points(mesh)
+        pts.flags.writeable = False  # cached: shared by every caller
+        refs = _reference_stack(exclude)
+        areas, distinct = zip(*(_score(pts, r, d, refs) for d in _directions()), strict=True)
+        _remember(_FIXED, key, _Fixed(pts, r, areas, distinct))
+    return _FIXED[key]
 
 
 def best_view(mesh: trimesh.Trimesh, toward: np.ndarray, exclude: str | None = None) -> View:
     """The most identifiable view of a mesh, turned towards a direction.
 
     The search takes about 50 ms; its result is kept per process for the last 64 meshes and
-    directions (a batch or a tuning study solves the same object many times).
+    directions (a batch or a tuning study solves the same object many times). The fixed
+    candidates' scores are kept per mesh: another direction costs about 2 ms.
 
     Args:
         mesh: the object (object frame).
@@ -136,33 +217,26 @@ def best_view(mesh: trimesh.Trimesh, toward: np.ndarray, exclude: str | None = N
 
     """
     toward = np.asarray(toward, float) / np.linalg.norm(toward)
-    digest = hashlib.sha256(
-        np.ascontiguousarray(mesh.vertices, float).tobytes()
-        + np.ascontiguousarray(mesh.faces, np.int64).tobytes()
-    ).hexdigest()
+    digest = _digest(mesh)
     key = (digest, toward.tobytes(), exclude)
     if key not in _CACHE:
-        if len(_CACHE) >= CACHE_SIZE:
-            _CACHE.pop(next(iter(_CACHE)))
-        view = _best_view(mesh, toward, exclude)
+        view = _best_view(mesh, toward, exclude, digest)
         for a in (view.direction, view.rotation):
             a.flags.writeable = False  # shared by every caller
-        _CACHE[key] = view
+        _remember(_CACHE, key, view)
     return _CACHE[key]
 
 
-def _best_view(mesh: trimesh.Trimesh, toward: np.ndarray, exclude: str | None) -> View:
-    pts, r = _points(mesh)
-    refs = [img for name, imgs in _references().items() if name != exclude for img in imgs]
+def _best_view(
+    mesh: trimesh.Trimesh, toward: np.ndarray, exclude: str | None, digest: str | None = None
+) -> View:
+    fixed = _fixed(mesh, exclude, _digest(mesh) if digest is None else digest)
+    area, distinct = _score(fixed.points, fixed.radius, toward, _reference_stack(exclude))
     cands = np.vstack([toward, _directions()])  # the unrotated object shows `toward`
-    areas, distinct = [], []
-    for d in cands:
-        img = silhouette(pts, d, r)
-        areas.append(img.sum())
-        n = _normalized(img)
-        distinct.append(1.0 - max((_iou(n, ref) for ref in refs), default=0.0))
+    areas = [area, *fixed.areas]
     areas = np.array(areas, float) / max(max(areas), 1)
-    scores = 0.5 * areas + 0.5 * np.array(distinct)
+    distinct = np.array([distinct, *fixed.distinct])
+    scores = 0.5 * areas + 0.5 * distinct
     k = int(np.argmax(scores))
     if scores[0] >= scores[k] - TIE:
         k = 0
