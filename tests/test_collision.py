@@ -480,3 +480,32 @@ def test_timing_is_reported(pr2):
     start = time.perf_counter()
     report = check_trajectory(pr2, [0.0], [pr2.rest])
     assert 0 < report.elapsed <= time.perf_counter() - start
+
+
+def test_refine_minimum_with_coherence_is_exact():
+    from optgesture.collision.bounds import refine_minimum, travel
+
+    rng = np.random.default_rng(5)
+    T, P = 400, 6
+    steps = rng.uniform(0.0, 2e-3, size=(T - 1, P))
+    S = travel(steps)
+    # distances that change by at most the steps: 0.9-Lipschitz in each pair's travel
+    centre = rng.integers(0, T, size=P)
+    truth = 0.02 + rng.uniform(0.0, 0.05, P) + 0.9 * np.abs(S - S[centre, np.arange(P)])
+    lower = truth - rng.uniform(0.0, 0.1, size=(T, P))
+    counts = []
+    for reach in (None, S):
+        D, exact = lower.copy(), np.zeros((T, P), dtype=bool)
+        n = [0]
+
+        def evaluate(rows, cols, D=D, exact=exact, n=n):
+            D[rows, cols], exact[rows, cols] = truth[rows, cols], True
+            n[0] += len(rows)
+
+        cols = np.arange(P)
+        refine_minimum(D, exact, lower, cols, evaluate, reach=reach)
+        sub = np.where(exact, D, np.inf)
+        assert sub.min() == truth.min()
+        assert np.argmin(sub) == np.argmin(truth)
+        counts.append(n[0])
+    assert counts[1] < counts[0] / 2  # the motion bounds prune most of the queries

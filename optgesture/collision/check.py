@@ -22,7 +22,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from optgesture.collision.distance import LEVELS, refine_minimum
+from optgesture.collision.bounds import refine_minimum
+from optgesture.collision.distance import LEVELS
 from optgesture.collision.model import CollisionModel, collision_model
 from optgesture.errors import OptGestureError, UnknownNameError
 
@@ -220,9 +221,9 @@ class _Level:
         self.model, self.times = model, times
         dist = model.evaluator
 
-        def evaluate(mask: np.ndarray) -> None:
-            dist.evaluate(Q, model.active, mask, level, D)
-            exact[mask] = True
+        def evaluate(rows: np.ndarray, cols: np.ndarray) -> None:
+            dist.evaluate_entries(Q, model.active, rows, cols, level, D)
+            exact[rows, cols] = True
 
         group_of = np.array([model.pairs[p][2] for p in model.active_pair], dtype=object)
         self.minima: dict[str, GroupMinimum] = {}

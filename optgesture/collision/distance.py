@@ -9,12 +9,12 @@ mesh-mesh query.
 from __future__ import annotations
 
 import logging
-from collections.abc import Callable
 from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
+from optgesture.collision.bounds import tighten, travel
 from optgesture.collision.geometry import Geometry, sphere_centres, sphere_distances
 
 if TYPE_CHECKING:
@@ -55,6 +55,7 @@ class PairDistances:
             req.num_max_contacts = MAX_CONTACTS
         self.queries = 0
         self.last_hull: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+        self.last_travel: np.ndarray | None = None
 
     def lower_bounds(self, Q: np.ndarray, pairs: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Bounding sphere distances of the pairs, and how far each pair can close per step.
@@ -125,9 +126,25 @@ class PairDistances:
             out: (T, P) array that receives the distances [m].
 
         """
-        for k in np.flatnonzero(mask.any(axis=1)):
-            cols = np.flatnonzero(mask[k])
-            out[k, cols] = self.row(Q[k], pairs[cols], level, out[k, cols])
+        self.evaluate_entries(Q, pairs, *np.nonzero(mask), level, out)
+
+    def evaluate_entries(
+        self,
+        Q: np.ndarray,
+        pairs: np.ndarray,
+        rows: np.ndarray,
+        cols: np.ndarray,
+        level: str,
+        out: np.ndarray,
+    ) -> None:
+        """Compute the distances of the (sample, pair) entries ``(rows, cols)`` into ``out``.
+
+        Like :meth:`evaluate`, with the entries as two index arrays (no (T, P) mask): one
+        :meth:`row` per sample, the current ``out`` values as its hints.
+        """
+        order = np.lexsort((cols, rows))
+        for k, c in _by_row(rows[order], cols[order]):
+            out[k, c] = self.row(Q[k], pairs[c], level, out[k, c])
 
     def sweep(
         self,
@@ -154,19 +171,47 @@ class PairDistances:
             D = lower.copy()
             self.evaluate(Q, pairs, exact, level, D)
             return D, exact
-        D = np.empty_like(lower)
+        return self._sweep(Q, pairs, lower, travel(steps), cutoff, level)
+
+    def _sweep(
+        self,
+        Q: np.ndarray,
+        pairs: np.ndarray,
+        lower: np.ndarray,
+        S: np.ndarray,
+        cutoff: float,
+        level: str,
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`sweep` of consecutive configurations, given the (T, P) :func:`travel`.
+
+        The bound at sample k from a pair's last exact distance d_j (j < k) is
+        d_j - (S_k - S_j): only the candidates (lower < cutoff) are visited, sample by sample.
+        """
+        D = lower.copy()
         exact = np.zeros(lower.shape, dtype=bool)
-        bound = np.full(lower.shape[1], -np.inf)
-        for k in range(len(Q)):
-            if k > 0:
-                bound -= steps[k - 1]
-            np.maximum(lower[k], bound, out=lower[k])
-            D[k] = lower[k]
-            cols = np.flatnonzero(lower[k] < cutoff)
-            if cols.size:
-                D[k, cols] = self.row(Q[k], pairs[cols], level, lower[k, cols])
-                exact[k, cols] = True
-                bound[cols] = D[k, cols]
+        rows, cols = np.nonzero(lower < cutoff)
+        if rows.size:
+            bound, reach = lower[rows, cols], S[rows, cols]
+            anchor = np.full(lower.shape[1], -np.inf)  # per pair, d_j + S_j of its last exact
+            found = []
+            starts = np.flatnonzero(np.diff(rows, prepend=-1)).tolist()
+            for k, a, e in zip(
+                rows[starts].tolist(), starts, [*starts[1:], len(rows)], strict=True
+            ):
+                c, r = cols[a:e], reach[a:e]
+                b = np.maximum(bound[a:e], anchor[c] - r)
+                near = (b < cutoff).nonzero()[0]  # np.flatnonzero without its overhead
+                if near.size:
+                    c = c[near]
+                    d = np.array(self.row(Q[k], pairs[c], level, b[near]))
+                    anchor[c] = d + r[near]
+                    found.append((k, c, d))
+            if found:
+                k = np.concatenate([np.full(len(c), k) for k, c, _ in found])
+                c = np.concatenate([c for _, c, _ in found])
+                D[k, c] = np.concatenate([d for _, _, d in found])
+                exact[k, c] = True
+        tighten(D, exact, lower, S)
         return D, exact
 
     def distances(
@@ -192,43 +237,30 @@ class PairDistances:
             ``(D, exact, lower)``: (T, P) distances [m] (exact where ``exact``, a lower bound
             >= cutoff elsewhere), the mask of exact entries, and the (T, P) lower bounds of
             the distances at ``level`` [m]. On meshes, :attr:`last_hull` keeps the hull
-            ``(D, exact, lower)`` the mesh queries were culled with.
+            ``(D, exact, lower)`` the mesh queries were culled with; :attr:`last_travel`
+            keeps the pairs' :func:`travel` (bounds of how much their distances can change
+            between two configurations; None unless ``coherent``).
 
         """
         lower, steps = self.lower_bounds(Q, pairs)
-        steps = steps if coherent else None
-        D, exact = self.sweep(Q, pairs, lower, steps, cutoff, "hull")
+        S = self.last_travel = travel(steps) if coherent else None
+
+        def sweep(lower: np.ndarray, cut: float, level: str) -> tuple[np.ndarray, np.ndarray]:
+            if S is not None:
+                return self._sweep(Q, pairs, lower, S, cut, level)
+            return self.sweep(Q, pairs, lower, None, cut, level)
+
+        D, exact = sweep(lower, cutoff, "hull")
         self.last_hull = (D, exact, lower)
         if level == "mesh":
             lower = D.copy()  # hull distances bound the mesh distances from below
-            cut = cutoff if mesh_cutoff is None else mesh_cutoff
-            D, exact = self.sweep(Q, pairs, lower, steps, cut, "mesh")
+            D, exact = sweep(lower, cutoff if mesh_cutoff is None else mesh_cutoff, "mesh")
         return D, exact, lower
 
 
-def refine_minimum(
-    D: np.ndarray,
-    exact: np.ndarray,
-    lower: np.ndarray,
-    columns: np.ndarray,
-    evaluate: Callable[[np.ndarray], None],
-    chunk: int = 32,
-) -> None:
-    """Make the minimum of ``D[:, columns]`` exact (branch and bound on the lower bounds).
-
-    Entries are computed in increasing order of their lower bound until no uncomputed entry
-    can be below the smallest computed one. ``evaluate(mask)`` must fill ``D`` and ``exact``.
-    """
-    sub_exact = exact[:, columns]
-    best = D[:, columns][sub_exact].min() if sub_exact.any() else np.inf
-    sub_lower = lower[:, columns]
-    rows, cols = np.nonzero(~sub_exact & (sub_lower < best))
-    cols, bounds = columns[cols], sub_lower[rows, cols]
-    while rows.size:
-        near = np.argpartition(bounds, chunk)[:chunk] if rows.size > chunk else slice(None)
-        mask = np.zeros(D.shape, dtype=bool)
-        mask[rows[near], cols[near]] = True
-        evaluate(mask)
-        best = min(best, float(D[rows[near], cols[near]].min()))
-        keep = ~mask[rows, cols] & (bounds < best)
-        rows, cols, bounds = rows[keep], cols[keep], bounds[keep]
+def _by_row(rows: np.ndarray, cols: np.ndarray) -> list[tuple[int, np.ndarray]]:
+    """Entries sorted by row, grouped: ``[(row, its columns), ...]``."""
+    if rows.size == 0:
+        return []
+    starts = np.flatnonzero(np.diff(rows, prepend=-1))
+    return list(zip(rows[starts].tolist(), np.split(cols, starts[1:]), strict=True))

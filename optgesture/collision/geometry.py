@@ -23,6 +23,7 @@ from optgesture.collision.decompose import decompose, fit_capsule, hull_volume
 from optgesture.collision.proxies import proxy_geometry
 from optgesture.errors import RobotConfigError, UnknownNameError
 from optgesture.robot.model import package_dirs
+from optgesture.robot.placements import joint_placements
 
 if TYPE_CHECKING:
     from optgesture.robot.model import Robot
@@ -279,18 +280,16 @@ def sphere_centres(
         the next, ``|dc| + r |dR|`` [m].
 
     """
-    model = robot.model
-    data = model.createData()
-    H = np.empty((len(Q), model.njoints, 4, 4))
-    for k, q in enumerate(Q):
-        pin.forwardKinematics(model, data, q)
-        H[k] = [M.homogeneous for M in data.oMi]
-    Hg = H[:, geometry.joints]  # (T, G, 4, 4)
-    R, p = Hg[..., :3, :3], Hg[..., :3, 3]
-    centres = np.einsum("tgij,gj->tgi", R, geometry.centres) + p
+    R, p = joint_placements(robot.model, Q)  # (T, J, 3, 3), (T, J, 3)
+    T, joints = len(R), geometry.joints
+    centres = np.empty((T, len(joints), 3))
+    for j in np.unique(joints).tolist():  # per joint, its objects' centres in one product
+        objs = np.flatnonzero(joints == j)
+        local = (R[:, j].reshape(-1, 3) @ geometry.centres[objs].T).reshape(T, 3, -1)
+        centres[:, objs] = local.transpose(0, 2, 1) + p[:, j, None]
     # |R' - R|_2 = 2 sin(theta / 2) = sqrt(3 - tr(R^T R')) for the relative rotation angle theta
-    trace = np.einsum("tgij,tgij->tg", R[:-1], R[1:])
-    spin = np.sqrt(np.maximum(3.0 - trace, 0.0))
+    trace = np.einsum("tjab,tjab->tj", R[:-1], R[1:])
+    spin = np.sqrt(np.maximum(3.0 - trace, 0.0))[:, joints]
     steps = np.linalg.norm(np.diff(centres, axis=0), axis=2) + geometry.radii * spin
     return centres, steps
 
@@ -307,5 +306,13 @@ def sphere_distances(
         second: (P,) geometry indices of the pairs' second objects.
 
     """
-    gap = np.linalg.norm(centres[:, first] - centres[:, second], axis=2)
-    return gap - geometry.radii[first] - geometry.radii[second]
+    X = np.ascontiguousarray(centres.transpose(2, 1, 0))  # (3, G, T): rows gather fast
+    gap = np.zeros((len(first), len(centres)))
+    for x in X:
+        d = x[first]
+        d -= x[second]
+        d *= d
+        gap += d
+    np.sqrt(gap, out=gap)
+    gap -= (geometry.radii[first] + geometry.radii[second])[:, None]
+    return np.ascontiguousarray(gap.T)

@@ -7,20 +7,24 @@ unit normal from the first shape to the second and ``p1``, ``p2`` the nearest po
 fixed to its link. The optimizer keeps ``d + g . (theta - theta0) >= margin`` as a linear
 constraint, re-linearized at each outer iteration.
 
-Every active pair is linearized, arm against arm and arm against body. A body link moves with
-no arm joint, so only the arm's side of its Jacobian is non-zero. Concave body links are split
-into convex parts (:mod:`optgesture.collision.decompose`): the PR2 base's single hull would
-hold the arms at rest.
+Every active pair is linearized, arm against arm and arm against body; Coal is not asked
+about pairs whose bounding spheres stay farther apart than the activation distance. A body
+link moves with no arm joint, so only the arm's side of its Jacobian is non-zero. Concave body
+links are split into convex parts (:mod:`optgesture.collision.decompose`): the PR2 base's
+single hull would hold the arms at rest.
 """
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
+from optgesture.collision.bounds import SLACK
 from optgesture.collision.check import GROUPS
+from optgesture.collision.geometry import sphere_centres, sphere_distances
 from optgesture.collision.model import CollisionModel
 from optgesture.robot.model import Robot
 
@@ -61,9 +65,31 @@ def witnesses(res) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """
     p1, p2 = np.asarray(res.getNearestPoint1()), np.asarray(res.getNearestPoint2())
     n = np.asarray(res.normal, float)
-    if np.linalg.norm(n) < 1e-12:
+    if math.sqrt(n @ n) < 1e-12:  # np.linalg.norm, without its overhead
         n = p2 - p1
-    return p1, p2, n / max(np.linalg.norm(n), 1e-12)
+    return p1, p2, n / max(math.sqrt(n @ n), 1e-12)
+
+
+def _normal_jacobian(
+    model: pin.Model,
+    data: pin.Data,
+    cache: dict[int, tuple[np.ndarray, np.ndarray]],
+    joint: int,
+    p: np.ndarray,
+    n: np.ndarray,
+) -> np.ndarray:
+    """(nv,) ``n . J_p``: :func:`_point_jacobian` along a direction, joint Jacobians cached.
+
+    ``n . (v - r x w) = n . v - (n x r) . w`` for the joint's linear and angular rows.
+    """
+    if joint not in cache:
+        J = pin.getJointJacobian(model, data, joint, pin.LOCAL_WORLD_ALIGNED)
+        cache[joint] = (J, data.oMi[joint].translation)
+    J, origin = cache[joint]
+    r = p - origin
+    nx, ny, nz = n.tolist()
+    rx, ry, rz = r.tolist()
+    return np.array([nx, ny, nz, ry * nz - rz * ny, rz * nx - rx * nz, rx * ny - ry * nx]) @ J
 
 
 def active_pairs(model: CollisionModel, groups: tuple[str, ...] = GROUPS) -> np.ndarray:
@@ -82,6 +108,23 @@ def pairs_of_arm(model: CollisionModel, arm: str, against: set[str]) -> np.ndarr
         if (a == arm and b in against) or (b == arm and a in against):
             out.append(i)
     return np.array(out, dtype=int)
+
+
+def _near(
+    robot: Robot, model: CollisionModel, angles: np.ndarray, pairs: np.ndarray, below: float
+) -> np.ndarray:
+    """(S, P) mask of the pairs whose bounding spheres are closer than ``below`` [m].
+
+    The sphere distance bounds the hull distance from below, so the other pairs cannot be
+    closer than ``below`` (:data:`SLACK` more keeps Coal's tolerance on the safe side): a pair
+    never close at any sample is not handed to Coal.
+    """
+    geometry, ev = model.geometry, model.evaluator
+    if len(pairs) == 0 or not np.isfinite(below):
+        return np.ones((len(angles), len(pairs)), dtype=bool)
+    centres, _ = sphere_centres(robot, geometry, robot.configurations(angles))
+    lower = sphere_distances(geometry, centres, ev.first[pairs], ev.second[pairs])
+    return lower < below + SLACK
 
 
 def linearize(
@@ -108,33 +151,40 @@ def linearize(
         geometry pairs.
 
     """
-    hulls = model.geometry.hulls
+    geometry = model.geometry
+    hulls = geometry.hulls
     gdata = pin.GeometryData(hulls)
     for req in gdata.distanceRequests:
         req.enable_signed_distance = True
     data = robot.model.createData()
     pairs = active_pairs(model, groups) if pairs is None else np.asarray(pairs, dtype=int)
-    joints = model.geometry.joints
+    angles = np.atleast_2d(angles)
+    # Coal warm-starts each pair's GJK from its previous query (results move within its
+    # tolerance): a pair close at some sample is queried at every sample, as without culling
+    queried = pairs[_near(robot, model, angles, pairs, activation).any(axis=0)].tolist()
+    first, second = model.evaluator.first.tolist(), model.evaluator.second.tolist()
+    links, joints = geometry.links, geometry.joints.tolist()
     out: list[Linearization] = []
-    for s, a in enumerate(np.atleast_2d(angles)):
-        q = robot.q_from_angles(a)
-        pin.computeJointJacobians(robot.model, data, q)
+    for s in range(len(angles)) if queried else []:
+        q = robot.q_from_angles(angles[s])
         pin.updateGeometryPlacements(robot.model, data, hulls, gdata, q)
-        best: dict[tuple[str, str], Linearization] = {}
-        for i in pairs.tolist():
-            res = pin.computeDistance(hulls, gdata, i)
+        best: dict[tuple[str, str], tuple[float, int, object]] = {}
+        for i in queried:
+            res = pin.computeDistance(hulls, gdata, i)  # kept in gdata until the next sample
             d = float(res.min_distance)
             if d >= activation:
                 continue
-            cp = hulls.collisionPairs[i]
-            link_pair = (model.geometry.links[cp.first], model.geometry.links[cp.second])
-            if link_pair in best and best[link_pair].distance <= d:
-                continue
+            link_pair = (links[first[i]], links[second[i]])
+            if link_pair not in best or d < best[link_pair][0]:
+                best[link_pair] = (d, i, res)
+        if best:
+            pin.computeJointJacobians(robot.model, data, q)
+        cache: dict[int, tuple[np.ndarray, np.ndarray]] = {}
+        for link_pair, (d, i, res) in best.items():
             p1, p2, n = witnesses(res)
-            J1 = _point_jacobian(robot.model, data, int(joints[cp.first]), p1)
-            J2 = _point_jacobian(robot.model, data, int(joints[cp.second]), p2)
-            best[link_pair] = Linearization(s, link_pair, d, n @ (J2 - J1))
-        out += best.values()
+            g2 = _normal_jacobian(robot.model, data, cache, joints[second[i]], p2, n)
+            g1 = _normal_jacobian(robot.model, data, cache, joints[first[i]], p1, n)
+            out.append(Linearization(s, link_pair, d, g2 - g1))
     return out
 
 

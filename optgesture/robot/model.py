@@ -22,6 +22,7 @@ from optgesture.robot.config import (
     load_robot_config,
     resolve_urdf,
 )
+from optgesture.robot.placements import joint_placements
 from optgesture.robot.validate import (
     check_chain,
     check_names,
@@ -150,19 +151,22 @@ class Robot:
     def effector_positions(self, angles: np.ndarray) -> np.ndarray:
         """(T, n, 3) tool-frame positions in the base frame, from (T, nv) angles [m].
 
-        Only the joint placements and the tool frames are updated per sample (the base frame
-        does not move with the arms): a 500 Hz check of a 5 s gesture takes ~30 ms.
+        The joints are placed for all samples at once (:func:`joint_placements`, numpy); the
+        base frame does not move with the arms. A 500 Hz check of an 11 s gesture (5500
+        samples, PR2) takes ~21 ms, against ~40 ms sample by sample with Pinocchio.
         """
         model = self.model
-        data = model.createData()
         qs = self.configurations(angles)
+        data = model.createData()
         pin.framesForwardKinematics(model, data, qs[0])
         T_bw = data.oMf[self.base_frame_id].inverse()
-        out = np.empty((len(qs), self.n_effectors, 3))
-        for t, q in enumerate(qs):
-            pin.forwardKinematics(model, data, q)
-            for e, f in enumerate(self.effector_frame_ids):
-                out[t, e] = pin.updateFramePlacement(model, data, f).translation
+        frames = [model.frames[f] for f in self.effector_frame_ids]
+        joints = [f.parentJoint for f in frames]
+        R, p = joint_placements(model, qs)
+        R, p = R[:, joints], p[:, joints]
+        out = np.stack(
+            [p[:, e] + R[:, e] @ f.placement.translation for e, f in enumerate(frames)], axis=1
+        )
         return out @ T_bw.rotation.T + T_bw.translation
 
     def clip(self, angles: np.ndarray) -> np.ndarray:
