@@ -313,3 +313,13 @@ def test_two_solves_give_the_same_document(result):
     assert set(run_a) == set(run_b)
     assert a == b
     assert json.dumps(a, sort_keys=True) == json.dumps(b, sort_keys=True)
+
+
+def test_sampled_rows_read_back_exactly():
+    from optgesture.io.trajectory import _rows
+
+    values = [[1e-05, -0.0, 5e-324, 1.7976931348623157e308], [0.1 + 0.2, None, 1e16, -2.5e-310]]
+    text = _rows(values)
+    assert text.count("\n") == 3  # one sample per line
+    back = json.loads(text)
+    assert back == values and math.copysign(1.0, back[0][1]) == -1.0
