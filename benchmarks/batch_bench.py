@@ -17,9 +17,12 @@ structure: the ball's centre moved by up to a few cm, ``timing.duration`` among 
    (a Dask LocalCluster): wall time from the backend's creation to the last outcome (worker
    start-up included), and the steady-state throughput, ``(N - workers) / (t_N - t_workers)``
    with ``t_i`` the arrival of the i-th outcome (each worker's first, cold problem left
-   out). ``LocalPool.run`` starts a new pool at each call, so its start-up is estimated as
-   ``wall - N / steady``; the Dask client is kept, and the job list is run through it a second
-   time (warm workers; the same specs under new names) as a check of that estimate;
+   out). The pool's start-up is estimated as ``wall - N / steady``; the Dask client is kept,
+   and the job list is run through it a second time (warm workers; the same specs under new
+   names) as a check of that estimate;
+2b. warm starts (``optgesture batch --warm-start anchor``; the reference class is one group,
+   whose anchor is the first job): serially, with and without jit, and on a fresh
+   ``LocalPool(workers)`` (the anchor alone, then the others: their steady throughput);
 3. the targets of the issue (>= 20 problems/s per core with solver reuse; Dask LocalCluster
    within 15% of the local pool), and the machine.
 
@@ -59,6 +62,7 @@ from common import cache_folder, machine, print_footer, run_main  # noqa: E402 -
 
 from optgesture.batch import DaskBackend, Job, LocalPool, make_job, run_job  # noqa: E402
 from optgesture.batch.backends import Backend  # noqa: E402
+from optgesture.batch.warm import KNOTS_FILE, depend, parse_knots  # noqa: E402
 from optgesture.errors import MissingExtraError, SchedulerError  # noqa: E402
 from optgesture.optimize import problem  # noqa: E402
 from optgesture.spec.load import read_yaml  # noqa: E402
@@ -172,6 +176,28 @@ def serial(label: str, jobs: list[Job], reuse: bool) -> Run:
     return run
 
 
+def warm_jobs(jobs: list[Job], knots: np.ndarray) -> list[Job]:
+    """The jobs after the first, warm-started from its knots (``optgesture batch
+    --warm-start anchor``: the reference class is one group, whose anchor is the first)."""
+    anchor = jobs[0]
+    return [dataclasses.replace(depend(j, anchor), initial=knots) for j in jobs[1:]]
+
+
+def serial_warm(label: str, jobs: list[Job]) -> Run:
+    """The first job (the anchor) from rest, then the others from its knots, in this process."""
+    run = Run(label, cores=1, builds=0)
+    t0 = time.perf_counter()
+    m0 = misses()
+    first = run_job(jobs[0])
+    run.rows.append(first.row)
+    knots = parse_knots(first.files.get(KNOTS_FILE, ""))
+    for job in warm_jobs(jobs, knots) if knots is not None else jobs[1:]:
+        run.rows.append(run_job(job).row)
+    run.builds = misses() - m0
+    run.wall = time.perf_counter() - t0
+    return run
+
+
 @dataclass
 class Pass:
     """One pass of the job list through a backend."""
@@ -181,6 +207,7 @@ class Pass:
     end: float  # [s] when the generator was exhausted (LocalPool: its pool shut down)
     rows: list[dict[str, Any]]
     bytes: int  # size of the outcomes' files' text (sent back by the workers)
+    knots: list[str] = field(default_factory=list)  # each outcome's knots file
 
 
 def steady(arrivals: list[float], workers: int) -> float:
@@ -192,9 +219,12 @@ def steady(arrivals: list[float], workers: int) -> float:
 
 
 def parallel(
-    make: Callable[[], Backend], passes: list[list[Job]]
+    make: Callable[[], Backend], passes: list
 ) -> tuple[float, float, list[Pass], float, int]:
     """Create a backend, run each job list through it in turn, close it.
+
+    A pass may be a function of the passes run so far that returns the job list (the
+    warm-started jobs need the anchor's outcome).
 
     Returns:
         The time of creation and when it returned, the passes, the time of the close, and the
@@ -206,14 +236,16 @@ def parallel(
     t_created = time.perf_counter()
     out: list[Pass] = []
     try:
-        for jobs in passes:
+        for item in passes:
+            jobs = item(out) if callable(item) else item
             start = time.perf_counter()
-            arrivals, rows, size = [], [], 0
+            arrivals, rows, size, knots = [], [], 0, []
             for _job, outcome in backend.run(jobs):
                 arrivals.append(time.perf_counter())
                 rows.append(outcome.row)
+                knots.append(outcome.files.get(KNOTS_FILE, ""))
                 size += sum(len(t) for t in outcome.files.values())
-            out.append(Pass(start, arrivals, time.perf_counter(), rows, size))
+            out.append(Pass(start, arrivals, time.perf_counter(), rows, size, knots))
     finally:
         backend.close()
     return t0, t_created, out, time.perf_counter(), backend.workers
@@ -272,6 +304,29 @@ def measure_backend(
             r["name"] for r in q.rows if first.get(r["name"].rsplit(".", 1)[0]) == r["wall_time_s"]
         )
     return res
+
+
+def measure_warm(label: str, make: Callable[[], Backend], jobs: list[Job], workers: int) -> Run:
+    """Steady throughput of a backend on the warm-started jobs (the anchor runs first, alone).
+
+    The rate is that of the dependents once every worker finished its first of them (as
+    :func:`steady`); the anchor's own problem is not counted.
+    """
+
+    def dependents(done: list[Pass]) -> list[Job]:
+        knots = parse_knots(done[0].knots[0]) if done[0].knots else None
+        return warm_jobs(jobs, knots) if knots is not None else jobs[1:]
+
+    try:
+        _, _, got, _, w = parallel(make, [[jobs[0]], dependents])
+    except (MissingExtraError, SchedulerError, OSError) as exc:
+        return Run(label, cores=workers, error=str(exc).splitlines()[0])
+    p = got[1]
+    rate = steady(p.arrivals, w)
+    run = Run(label, cores=w, wall=len(p.rows) / rate if rate > 0 else float("nan"))
+    run.rows = p.rows
+    run.note = f"dependents only, ({len(p.rows)} - {w}) / (t_{len(p.rows)} - t_{w})"
+    return run
 
 
 # --------------------------------------------------------------------------------------------
@@ -377,11 +432,27 @@ def run(args: argparse.Namespace) -> None:
         jit = serial("serial, solver reuse, jit", make_jobs(n, args.seed, jit=True), reuse=True)
         jit.note = "optimization.jit: true"
         runs.append(jit)
+    warm_runs = [serial_warm("serial, reuse, warm start", jobs)]
+    warm_runs[0].note = "--warm-start anchor (the first job)"
+    if not args.no_jit:
+        warm_runs.append(
+            serial_warm("serial, reuse, warm start, jit", make_jobs(n, args.seed, True))
+        )
+        warm_runs[-1].note = "both"
+    runs += warm_runs
+    best_jobs = make_jobs(n, args.seed, jit=not args.no_jit)
 
     # 2. parallel ---------------------------------------------------------------------------
     print(f"parallel: {w} workers, {n} problems ...", flush=True)
     pool = measure_backend(f"LocalPool({w})", lambda: LocalPool(w), jobs, w, passes=1)
     runs += [pool.cold, pool.steady]
+    best = measure_warm(
+        f"LocalPool({w}), warm start{', jit' if not args.no_jit else ''}",
+        lambda: LocalPool(w),
+        best_jobs,
+        w,
+    )
+    runs.append(best)
     dask = None
     if not args.no_dask:
         dask = measure_backend(
@@ -417,6 +488,8 @@ def run(args: argparse.Namespace) -> None:
     ]
     if jit is not None:
         stage.append(("jit, with reuse (sum of solve)", sum(jit.column("solve_time_s"))))
+    for r in warm_runs:
+        stage.append((f"{r.label[8:]} (sum of solve)", sum(r.column("solve_time_s"))))
     s0 = n / stage[0][1]
     for label, secs in stage:
         print(f"{label:34s} {n:6d} {fmt(secs)} {fmt(n / secs, '.2f', 9)} {fmt(n / secs / s0)}x")
@@ -449,9 +522,9 @@ def run(args: argparse.Namespace) -> None:
             f"close {res.close_s:5.2f} s, {res.mean_kib:.0f} KiB of files per outcome"
         )
     print(
-        "  LocalPool.run starts a new pool (spawn) at each call: its start-up is paid per "
-        "batch, so it has no 2nd pass; the Dask client is kept for one (the same specs, "
-        "renamed; the check below flags any outcome returned without being computed again)"
+        "  the LocalPool is measured on one pass (a batch starts its pool once); the Dask "
+        "client is kept for a 2nd pass (the same specs, renamed; the check below flags any "
+        "outcome returned without being computed again)"
     )
     if dask is not None and dask.stale:
         print(
@@ -469,16 +542,25 @@ def run(args: argparse.Namespace) -> None:
     per = reuse.per_core
     label = f"serial with solver reuse: >= {TARGET_PER_CORE:.0f} problems/s per core"
     print(f"{label:62s} {per:18.3f} /s  {verdict(per >= TARGET_PER_CORE)}")
+    for r in [*warm_runs, best]:
+        if not r.error:
+            print(
+                f"{f'  ({r.label}, per core)':62s} {r.per_core:18.3f} /s  "
+                f"{verdict(r.per_core >= TARGET_PER_CORE)}"
+            )
     if not pool.steady.error:
         pp = pool.steady.per_core
         print(
             f"{'  (local pool, steady state, per core)':62s} {pp:18.3f} /s  "
             f"{verdict(pp >= TARGET_PER_CORE)}"
         )
-    print(
-        f"{'  (optimization stage alone with reuse, for comparison)':62s} {s0:18.2f} /s  "
-        f"{verdict(s0 >= TARGET_PER_CORE)}"
-    )
+    fastest = max(stage[1:], key=lambda x: n / x[1])
+    for label, secs in (stage[0], fastest):
+        rate = n / secs
+        print(
+            f"{f'  (optimization stage alone: {label})':62s} {rate:18.2f} /s  "
+            f"{verdict(rate >= TARGET_PER_CORE)}"
+        )
     if dask is not None and not dask.cold.error and not pool.cold.error:
         floor = 1 - TARGET_DASK
         for kind, a, b in (

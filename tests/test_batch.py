@@ -16,22 +16,13 @@ from optgesture.batch.worker import Outcome, run_job
 from optgesture.errors import MissingExtraError, OptGestureError, SchedulerError
 from optgesture.io.trajectory import read_trajectory
 from optgesture.pipeline import solve
-from optgesture.spec.load import read_yaml
-from tests.utils import PROBLEMS, ROOT, write_yaml
+from tests.utils import PROBLEMS, ROOT, batch_job, write_yaml
 
 BALL = PROBLEMS / "pr2_ball.yaml"
 
 
 def _job(name: str, **changes):
-    data = read_yaml(BALL)
-    for dotted, value in changes.items():
-        node = data
-        *head, last = dotted.split("__")
-        for part in head:
-            node = node.setdefault(part, {})
-        node[last] = value
-    data["name"] = name
-    return make_job(name, data, f"{BALL} [{name}]", PROBLEMS)
+    return batch_job(BALL, name, **changes)
 
 
 @pytest.fixture(scope="module")

@@ -5,29 +5,21 @@ import json
 import numpy as np
 import pytest
 
-from optgesture.batch import InProcess, LocalPool, make_job
+from optgesture.batch import InProcess, LocalPool
 from optgesture.batch.runner import ROW_FILE, plan_warm_start, run_batch
 from optgesture.batch.warm import KNOTS_FILE, anchors, group_key, parse_knots, read_knots
 from optgesture.errors import OptGestureError
 from optgesture.io.trajectory import read_trajectory
 from optgesture.pipeline import solve
 from optgesture.spec.load import read_yaml
-from tests.utils import PROBLEMS
+from tests.utils import PROBLEMS, batch_job
 
 BALL = PROBLEMS / "pr2_ball.yaml"
 BOX = PROBLEMS / "pr2_box_outline.yaml"
 
 
 def _job(name, path=BALL, **changes):
-    data = read_yaml(path)
-    for dotted, value in changes.items():
-        node = data
-        *head, last = dotted.split("__")
-        for part in head:
-            node = node.setdefault(part, {})
-        node[last] = value
-    data["name"] = name
-    return make_job(name, data, f"{path} [{name}]", PROBLEMS)
+    return batch_job(path, name, **changes)
 
 
 def _ball(name, dx=0.0, **changes):

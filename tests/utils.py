@@ -38,6 +38,22 @@ def random_angles(robot, rng: np.random.Generator) -> np.ndarray:
 # --- gesture problem specs (YAML) written into a test's folder ------------------------------
 
 
+def batch_job(path: Path, name: str, **changes):
+    """A batch job of the spec at ``path`` named ``name``, with ``a__b=value`` keys set."""
+    from optgesture.batch import make_job
+    from optgesture.spec.load import read_yaml
+
+    data = read_yaml(path)
+    for dotted, value in changes.items():
+        node = data
+        *head, last = dotted.split("__")
+        for part in head:
+            node = node.setdefault(part, {})
+        node[last] = value
+    data["name"] = name
+    return make_job(name, data, f"{path} [{name}]", path.parent)
+
+
 def write_yaml(folder: Path, text: str, name: str = "spec.yaml") -> Path:
     """Write a (dedented) YAML file into ``folder`` and return its path."""
     path = folder / name
