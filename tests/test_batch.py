@@ -159,7 +159,19 @@ def test_dask_local_cluster_gives_the_same_outputs_and_resumes(serial, jobs, tmp
         assert [r["status"] for r in summary.rows] == [r["status"] for r in first.rows]
         np.testing.assert_array_equal(_positions(tmp_path, "good"), _positions(folder, "good"))
         again = run_batch(jobs, tmp_path, backend)
+        # the workers run without Dask's MALLOC_TRIM_THRESHOLD_ (it slowed problems by 25%)
+        # and without the statistical profiler
+        env = backend._client.run(os.environ.get, "MALLOC_TRIM_THRESHOLD_")
+        assert list(env.values()) == [None, None]
+        profiling = backend._client.run(_profiling)
+        assert list(profiling.values()) == [False, False]
     assert again.ran == [] and len(again.skipped) == 3
+
+
+def _profiling():
+    import dask
+
+    return dask.config.get("distributed.worker.profile.enabled")
 
 
 def test_unreachable_scheduler_is_one_line():

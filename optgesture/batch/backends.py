@@ -16,6 +16,7 @@ from abc import ABC, abstractmethod
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
+from typing import Any
 
 from optgesture.batch.sweep import Job
 from optgesture.batch.worker import Outcome, describe, run_job
@@ -28,6 +29,15 @@ Task = Callable[[Job], Outcome]  # picklable: a module-level function
 # one thread per worker: the workers are the parallelism
 THREAD_VARS = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 DASK_INSTALL = 'pip install "optgesture[batch]"  (or: pip install "dask[distributed]")'
+#: Dask settings of the LocalCluster's workers. Dask starts workers with
+#: MALLOC_TRIM_THRESHOLD_=65536, which also fixes glibc's mmap threshold: every array over
+#: 128 KiB is then mapped and unmapped anew, and a reference-class problem took 0.86 s in a
+#: worker against 0.69 s in the local pool (0.75 s without it). The statistical profiler
+#: (for the dashboard, which is off) samples the task's stack every 10 ms.
+LOCAL_WORKER_CONFIG: dict[str, Any] = {
+    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,  # None: unset
+    "distributed.worker.profile.enabled": False,
+}
 
 
 def _crashed(job: Job, why: str) -> Outcome:
@@ -175,6 +185,7 @@ class DaskBackend(Backend):
         self, scheduler: str | None = None, workers: int = 1, timeout: float = 10.0
     ) -> None:
         try:
+            import dask
             from distributed import Client, LocalCluster
         except ImportError:
             raise MissingExtraError(
@@ -183,14 +194,15 @@ class DaskBackend(Backend):
         self._cluster = None
         try:
             if scheduler is None:
-                self._cluster = LocalCluster(
-                    n_workers=max(1, int(workers)),
-                    threads_per_worker=1,
-                    processes=True,
-                    dashboard_address=None,
-                    scheduler_kwargs={"dashboard": False},
-                    silence_logs=logging.ERROR,
-                )
+                with dask.config.set(LOCAL_WORKER_CONFIG):
+                    self._cluster = LocalCluster(
+                        n_workers=max(1, int(workers)),
+                        threads_per_worker=1,
+                        processes=True,
+                        dashboard_address=None,
+                        scheduler_kwargs={"dashboard": False},
+                        silence_logs=logging.ERROR,
+                    )
                 self._client = Client(self._cluster, timeout=timeout)
                 self.name = f"Dask LocalCluster ({workers} workers)"
             else:
