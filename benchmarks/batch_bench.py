@@ -499,6 +499,15 @@ def run(args: argparse.Namespace) -> None:
         "the pipeline around them (goals, retiming, verification with collision checks on "
         "meshes, legibility, the trajectory file's text)"
     )
+    err = "position_error_mean_mm"
+    for r in [reuse, *warm_runs]:
+        its = r.column("iterations")
+        errs = r.column(err)
+        print(
+            f"  {r.label}: Ipopt iterations median {statistics.median(its or [float('nan')]):.1f}"
+            f" (total {sum(its):.0f}); mean position error, averaged: "
+            f"{statistics.mean(errs or [float('nan')]):.4f} mm"
+        )
     med_build = statistics.median(fresh.column("build_time_s") or [float("nan")])
     print(
         f"  without reuse: {fresh.builds} solvers built for {fresh.n} problems, median build "

@@ -288,29 +288,25 @@ def test_unknown_interpolation():
 def test_toppra_velocities_are_remembered_per_path_and_limits(monkeypatch):
     import importlib
 
-    module = importlib.import_module(
-        "optgesture.timing.retime"
-    )  # the package's retime is the function
-
+    module = importlib.import_module("optgesture.timing.retime")  # the package's is the function
     rng = np.random.default_rng(7)
     q = np.cumsum(rng.uniform(-0.2, 0.2, (10, 7)), axis=0)
-    module._SD_CACHE.clear()
     calls = []
     real = module._toppra_velocities
     monkeypatch.setattr(module, "_toppra_velocities", lambda *a: calls.append(1) or real(*a))
-    first = retime(q, VMAX7, AMAX7, duration=6.0)
+    memo: dict = {}
+    first = retime(q, VMAX7, AMAX7, duration=6.0, memo=memo)
     n = len(calls)  # one TOPP-RA run per limit scale tried
-    again = retime(q, VMAX7, AMAX7, duration=7.0)  # the same optimum, scaled otherwise
+    again = retime(q, VMAX7, AMAX7, duration=7.0, memo=memo)  # the same optimum, rescaled
     assert n >= 1 and len(calls) == n
-    other = retime(q, VMAX7 * 0.9, AMAX7)  # other limits: TOPP-RA again
+    other = retime(q, VMAX7 * 0.9, AMAX7, memo=memo)  # other limits: TOPP-RA again
     assert len(calls) > n
     n = len(calls)
-    moved = retime(q + 1e-9, VMAX7, AMAX7)  # another path: again
+    retime(q + 1e-9, VMAX7, AMAX7, memo=memo)  # another path: again
     assert len(calls) > n
-    module._SD_CACHE.clear()
-    fresh = retime(q, VMAX7, AMAX7, duration=7.0)
-    for a, b in ((again, fresh),):
-        np.testing.assert_array_equal(a.positions, b.positions)
-        np.testing.assert_array_equal(a.knot_times, b.knot_times)
+    n = len(calls)
+    fresh = retime(q, VMAX7, AMAX7, duration=7.0)  # no memo: computed anew, the same result
+    assert len(calls) > n
+    np.testing.assert_array_equal(again.positions, fresh.positions)
+    np.testing.assert_array_equal(again.knot_times, fresh.knot_times)
     assert first.minimal_duration == again.minimal_duration > other.minimal_duration * 0.8
-    assert moved.duration > 0

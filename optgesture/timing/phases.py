@@ -87,9 +87,9 @@ def reversals(X: np.ndarray, first: int, last: int) -> list[int]:
     return out
 
 
-def _shares(paths, stroke_ids, v, a, rate) -> dict[int, float]:
+def _shares(paths, stroke_ids, v, a, rate, memo) -> dict[int, float]:
     """Each stroke part's share of a requested stroke duration: its share of the optimum."""
-    t = {i: retime(paths[i], v, a, rate=rate).duration for i in stroke_ids}
+    t = {i: retime(paths[i], v, a, rate=rate, memo=memo).duration for i in stroke_ids}
     total = sum(t.values()) or 1.0
     return {i: t[i] / total for i in stroke_ids}
 
@@ -157,7 +157,8 @@ def _with_phases(
     paths.append(X[last:])
     n = len(paths)
     stroke_ids = range(1, n - 1)
-    shares = _shares(paths, stroke_ids, v, a, rate) if duration is not None else None
+    memo: dict = {}  # TOPP-RA's results: the stroke is timed twice, pieces again after rescaling
+    shares = _shares(paths, stroke_ids, v, a, rate, memo) if duration is not None else None
     scale = np.ones(n)
     for _ in range(MAX_RESCALES):
         pieces = [
@@ -168,6 +169,7 @@ def _with_phases(
                 duration=None if shares is None or i not in stroke_ids else duration * shares[i],
                 rate=rate,
                 interpolation=interpolation if i in stroke_ids else "cubic",
+                memo=memo,
             )
             for i, q in enumerate(paths)
         ]

@@ -119,6 +119,7 @@ def retime(
     rate: float = 200.0,
     knot_params: np.ndarray | None = None,
     interpolation: str = "cubic",
+    memo: dict | None = None,
 ) -> TimedPath:
     """Time a joint path through knots, rest to rest, under velocity/acceleration limits.
 
@@ -132,6 +133,8 @@ def retime(
             None for chord length. Only knots that coincide may share a value.
         interpolation: ``cubic`` (C2 spline, may overshoot the knots a little) or ``pchip``
             (shape-preserving: each joint stays between neighbouring knots, C1).
+        memo: a dict that keeps TOPP-RA's results between calls that share it (one
+            trajectory's phases re-time the same path at the same limits), or None.
 
     Returns:
         The :class:`TimedPath`.
@@ -150,7 +153,14 @@ def retime(
     moving = span > STILL * max(float(span.max()), 1.0)
     if moving.any() and not moving.all():  # TOPP-RA fails on joints that (nearly) never move
         part = retime(
-            q[:, moving], vmax[moving], amax[moving], duration, rate, knot_params, interpolation
+            q[:, moving],
+            vmax[moving],
+            amax[moving],
+            duration,
+            rate,
+            knot_params,
+            interpolation,
+            memo,
         )
         return _widen(part, q[0], q[-1], moving)
     requested = None if duration is None else float(duration)
@@ -170,7 +180,7 @@ def retime(
     key = (q.tobytes(), params.tobytes(), interpolation, vunit.tobytes(), aunit.tobytes())
     scale = 1.0
     for attempt in range(MAX_ATTEMPTS):
-        sd = _memo_velocities(key, scale, path, vunit, aunit) / tau
+        sd = _memo_velocities(memo, (*key, scale), path, vunit * scale, aunit * scale) / tau
         minimal = float(grid_times(path.gridpoints, sd)[-1])
         feasible = requested is None or requested >= minimal * (1.0 - DURATION_TOLERANCE)
         total = minimal
@@ -244,28 +254,22 @@ def _n_grid(n_knots: int) -> int:
     return GRID_BASE + GRID_PER_KNOT * n_knots
 
 
-_SD_CACHE: dict[tuple, np.ndarray] = {}
-SD_CACHE_SIZE = 16
-
-
 def _memo_velocities(
-    key: tuple, scale: float, path: KnotPath, vunit: np.ndarray, aunit: np.ndarray
+    memo: dict | None, key: tuple, path: KnotPath, vlim: np.ndarray, alim: np.ndarray
 ) -> np.ndarray:
-    """:func:`_toppra_velocities` at the limits ``(vunit, aunit) * scale``, remembered.
+    """:func:`_toppra_velocities`, kept in ``memo`` (if given) under ``key``.
 
     The phases time the stroke twice (its optimum, for the shares of a requested duration,
     then the stroke itself) and re-time every piece when one of them is rescaled: the same
-    path at the same limits, whose TOPP-RA velocities are kept for the last 16 paths (the
-    key is the knots, their parameters, the interpolation and the limits, byte for byte).
+    path at the same limits. The key is the knots, their parameters, the interpolation and
+    the limits, byte for byte.
     """
-    full = (*key, scale)
-    sd = _SD_CACHE.get(full)
+    if memo is None:
+        return _toppra_velocities(path, vlim, alim)
+    sd = memo.get(key)
     if sd is None:
-        if len(_SD_CACHE) >= SD_CACHE_SIZE:
-            _SD_CACHE.pop(next(iter(_SD_CACHE)))
-        sd = _toppra_velocities(path, vunit * scale, aunit * scale)
-        sd.flags.writeable = False  # shared by every caller
-        _SD_CACHE[full] = sd
+        sd = memo[key] = _toppra_velocities(path, vlim, alim)
+        sd.flags.writeable = False  # shared by the calls of one memo
     return sd
 
 
