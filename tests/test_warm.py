@@ -139,3 +139,15 @@ def test_sequential_planner_ignores_the_initial_guess(group):
     cold = solve(loaded)
     given = solve(loaded, initial=cold.path.angles + 0.05)
     np.testing.assert_array_equal(cold.timed.positions, given.timed.positions)
+
+
+def test_a_failed_anchor_leaves_its_group_cold(group, tmp_path):
+    bad = _ball("a", optimization__max_iterations=2, degradation__enabled=False)
+    summary = run_batch([bad, group[1]], tmp_path, InProcess(), warm_start="anchor")
+    rows = {r["name"]: r for r in summary.rows}
+    assert rows["a"]["status"] == "failed" and not (tmp_path / "a" / KNOTS_FILE).exists()
+    assert rows["b"]["status"] == "verified"
+    assert rows["b"]["warm_from"] == "a" and rows["b"]["warm_start"] == "rest"
+    cold = solve(group[1].loaded())
+    got = read_trajectory(tmp_path / "b" / "trajectory.json")["positions"]
+    np.testing.assert_array_equal(got, cold.timed.positions)  # as if alone
