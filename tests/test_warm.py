@@ -143,6 +143,8 @@ def test_sequential_planner_ignores_the_initial_guess(group):
 
 def test_a_failed_anchor_leaves_its_group_cold(group, tmp_path):
     bad = _ball("a", optimization__max_iterations=2, degradation__enabled=False)
+    run_batch([group[0]], tmp_path, InProcess())  # an earlier run of another spec named a
+    assert read_knots(tmp_path / "a") is not None
     summary = run_batch([bad, group[1]], tmp_path, InProcess(), warm_start="anchor")
     rows = {r["name"]: r for r in summary.rows}
     assert rows["a"]["status"] == "failed" and not (tmp_path / "a" / KNOTS_FILE).exists()

@@ -132,7 +132,7 @@ def write_outcome(folder: Path, outcome: Outcome) -> None:
     target.mkdir(parents=True, exist_ok=True)
     for name, text in outcome.files.items():
         write_atomic(target / name, text)
-    for stale in (VERIFIED_FILE, UNVERIFIED_FILE):  # from an earlier run of another spec
+    for stale in (VERIFIED_FILE, UNVERIFIED_FILE, KNOTS_FILE):  # an earlier run's, another spec
         if stale not in outcome.files:
             with contextlib.suppress(FileNotFoundError):
                 os.unlink(target / stale)
