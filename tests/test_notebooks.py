@@ -60,6 +60,10 @@ def test_batch():
     assert summary["trials"] == 4
     assert summary["reference_score"] == pytest.approx(1.0)
     assert summary["best_score"] <= 1.0
+    first = "ball.n-12.duration-5.orientation-1"
+    assert summary["warm_from"] == [None, first, first, first]
+    assert summary["warm_verified"] == 4
+    assert summary["iterations_warm"] < summary["iterations_cold"]
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
