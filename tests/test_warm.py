@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from optgesture.batch import InProcess, LocalPool
+from optgesture.batch import DaskBackend, InProcess, LocalPool
 from optgesture.batch.runner import ROW_FILE, plan_warm_start, run_batch
 from optgesture.batch.warm import KNOTS_FILE, anchors, group_key, parse_knots, read_knots
 from optgesture.errors import OptGestureError
@@ -89,10 +89,12 @@ def test_dependents_start_from_the_anchor_solution(warm, group):
     assert abs(rows["b"][err] - cold.report.metrics[err]) < 0.05
 
 
-def test_pool_gives_the_same_trajectories(warm, group, tmp_path):
+@pytest.mark.parametrize("backend", ["pool", "dask"])
+def test_pool_and_dask_give_the_same_trajectories(warm, group, tmp_path, backend):
     folder, _ = warm
-    with LocalPool(2) as pool:
-        summary = run_batch(group, tmp_path, pool, warm_start="anchor")
+    make = (lambda: LocalPool(2)) if backend == "pool" else (lambda: DaskBackend(None, 2))
+    with make() as parallel:
+        summary = run_batch(group, tmp_path, parallel, warm_start="anchor")
     assert summary.counts == {"verified": 3}
     for name in "abc":
         a = read_trajectory(folder / name / "trajectory.json")["positions"]
