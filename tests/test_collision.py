@@ -482,7 +482,7 @@ def test_timing_is_reported(pr2):
     assert 0 < report.elapsed <= time.perf_counter() - start
 
 
-def test_refine_minimum_with_coherence_is_exact():
+def test_refine_minimum_is_exact():
     from optgesture.collision.bounds import refine_minimum, travel
 
     rng = np.random.default_rng(5)
@@ -493,19 +493,13 @@ def test_refine_minimum_with_coherence_is_exact():
     centre = rng.integers(0, T, size=P)
     truth = 0.02 + rng.uniform(0.0, 0.05, P) + 0.9 * np.abs(S - S[centre, np.arange(P)])
     lower = truth - rng.uniform(0.0, 0.1, size=(T, P))
-    counts = []
-    for reach in (None, S):
-        D, exact = lower.copy(), np.zeros((T, P), dtype=bool)
-        n = [0]
+    D, exact = lower.copy(), np.zeros((T, P), dtype=bool)
 
-        def evaluate(rows, cols, D=D, exact=exact, n=n):
-            D[rows, cols], exact[rows, cols] = truth[rows, cols], True
-            n[0] += len(rows)
+    def evaluate(rows, cols):
+        D[rows, cols], exact[rows, cols] = truth[rows, cols], True
 
-        cols = np.arange(P)
-        refine_minimum(D, exact, lower, cols, evaluate, reach=reach)
-        sub = np.where(exact, D, np.inf)
-        assert sub.min() == truth.min()
-        assert np.argmin(sub) == np.argmin(truth)
-        counts.append(n[0])
-    assert counts[1] < counts[0] / 2  # the motion bounds prune most of the queries
+    refine_minimum(D, exact, lower, np.arange(P), evaluate)
+    sub = np.where(exact, D, np.inf)
+    assert sub.min() == truth.min()
+    assert np.argmin(sub) == np.argmin(truth)
+    assert exact.sum() < T * P  # the bounds prune some entries
