@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from optgesture.batch import DaskBackend, InProcess, LocalPool
-from optgesture.batch.runner import ROW_FILE, plan_warm_start, run_batch
+from optgesture.batch.runner import ROW_FILE, finished_row, plan_warm_start, run_batch
 from optgesture.batch.warm import KNOTS_FILE, anchors, group_key, parse_knots, read_knots
 from optgesture.errors import OptGestureError
 from optgesture.io.trajectory import read_trajectory
@@ -116,6 +116,8 @@ def test_resume_reads_the_anchor_knots(warm, group, tmp_path):
     np.testing.assert_array_equal(after, before)  # the same anchor knots, read from disk
     # an anchor without its knots runs again (its dependents need them)
     (tmp_path / "a" / KNOTS_FILE).unlink()
+    assert finished_row(tmp_path, group[0]) is not None  # finished, as a problem alone
+    assert finished_row(tmp_path, group[0], anchor=True) is None  # what --dry-run says too
     summary = run_batch(group, tmp_path, InProcess(), warm_start="anchor")
     assert summary.ran == ["a"]
     # without warm starts the dependents' digests differ: they run again, from rest

@@ -100,8 +100,14 @@ def remove_partial(folder: Path) -> int:
     return n
 
 
-def finished_row(folder: Path, job: Job, retry_failed: bool = False) -> dict[str, Any] | None:
-    """The row of a job finished in an earlier run, or None if it must run."""
+def finished_row(
+    folder: Path, job: Job, retry_failed: bool = False, anchor: bool = False
+) -> dict[str, Any] | None:
+    """The row of a job finished in an earlier run, or None if it must run.
+
+    An ``anchor`` (:mod:`optgesture.batch.warm`) that was solved also needs its knots file:
+    its group's other problems start from it.
+    """
     path = folder / job.name / ROW_FILE
     try:
         row = json.loads(path.read_text(encoding="utf-8"))
@@ -114,15 +120,8 @@ def finished_row(folder: Path, job: Job, retry_failed: bool = False) -> dict[str
     traj = row.get("trajectory")
     if traj and not (folder / job.name / str(traj)).is_file():
         return None
-    return row
-
-
-def _is_finished(folder: Path, job: Job, retry_failed: bool, anchor: bool) -> dict | None:
-    """:func:`finished_row`; an anchor's solution also needs its knots (its dependents')."""
-    row = finished_row(folder, job, retry_failed)
-    if row is not None and anchor and row.get("trajectory"):
-        if read_knots(folder / job.name) is None:
-            return None
+    if traj and anchor and read_knots(folder / job.name) is None:
+        return None
     return row
 
 
@@ -198,7 +197,7 @@ def run_batch(
     rows: dict[str, dict[str, Any]] = {}
     todo: list[Job] = []
     for job in jobs:
-        row = _is_finished(folder, job, retry_failed, job.name in is_anchor)
+        row = finished_row(folder, job, retry_failed, job.name in is_anchor)
         if row is None:
             todo.append(job)
         else:

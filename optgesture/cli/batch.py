@@ -88,7 +88,7 @@ def batch(
         raise _bad_input(exc) from None
     if dry_run:
         for job in planned:
-            done = finished_row(output, job, retry_failed) is not None
+            done = finished_row(output, job, retry_failed, job.name in anchors) is not None
             mark = " (finished)" if done else ""
             if job.warm_from is not None:
                 mark += f" (from {job.warm_from})"
