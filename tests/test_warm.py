@@ -143,6 +143,7 @@ def test_sequential_planner_ignores_the_initial_guess(group):
     cold = solve(loaded)
     given = solve(loaded, initial=cold.path.angles + 0.05)
     np.testing.assert_array_equal(cold.timed.positions, given.timed.positions)
+    assert given.path.stats["attempts"][0]["warm_start"] == "rest"  # it started from rest
 
 
 def test_a_failed_anchor_leaves_its_group_cold(group, tmp_path):

@@ -64,7 +64,7 @@ def result_row(result: Any) -> dict[str, Any]:
         "build_time_s": st.get("build_time") if st.get("solver_built", True) else 0.0,
         "solver_reused": not st.get("solver_built", True),
         # the first attempt's initial guess: rest, ik, or given (a batch's warm start)
-        "warm_start": st.get("attempts", [{}])[0].get("warm_start", st.get("warm_start")),
+        "warm_start": st["attempts"][0]["warm_start"],
         "duration_s": tm.duration,
         "minimal_duration_s": tm.minimal_duration,
         "requested_duration_s": tm.requested_duration,

@@ -90,6 +90,7 @@ def plan_sequential(
         )
     stats = dict(path.stats)
     stats["planner"] = "sequential"
+    stats["warm_start"] = "rest" if initial is None else "given"  # the arms' own are "given"
     stats["sequential"] = per_arm
     stats["iterations"] = sum(a["iterations"] for a in per_arm)
     stats["solve_time"] = sum(a["solve_time"] for a in per_arm)
