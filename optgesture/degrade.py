@@ -21,6 +21,7 @@ import dataclasses
 import logging
 from typing import Any
 
+from optgesture.errors import SolveError, UnreachableTargetsError
 from optgesture.spec import LoadedSpec
 
 log = logging.getLogger(__name__)
@@ -88,3 +89,33 @@ def _apply(
 def classify(failed: list[str]) -> str:
     """The failure kind of a list of failed check names."""
     return "budget" if failed == ["stroke_budget"] else "limits"
+
+
+def with_steps(exc: Exception, steps: list[dict[str, Any]]) -> Exception:
+    """The final failure, its message naming what degrading changed; ``exc`` if nothing was.
+
+    Args:
+        exc: the failure of the last (most degraded) attempt: an
+            :class:`~optgesture.errors.UnreachableTargetsError` or a
+            :class:`~optgesture.errors.SolveError` (others are returned as they are).
+        steps: the degradation records taken, in order.
+
+    """
+    if not steps:
+        return exc
+    first: dict[str, Any] = {}
+    last: dict[str, Any] = {}
+    for rec in steps:
+        first.setdefault(rec["key"], rec["from"])
+        last[rec["key"]] = rec["to"]
+    changes = ", ".join(f"{k} {_short(first[k])} -> {_short(last[k])}" for k in first)
+    note = f"after {len(steps)} degradation step{'s' * (len(steps) > 1)} ({changes})"
+    if isinstance(exc, UnreachableTargetsError):
+        return UnreachableTargetsError(exc.source, exc.key, f"{exc.reason}, {note}", exc.targets)
+    if isinstance(exc, SolveError):
+        return SolveError(f"{exc}, {note}", exc.stats)
+    return exc
+
+
+def _short(value: Any) -> str:
+    return f"{value:.4g}" if isinstance(value, float) else str(value)

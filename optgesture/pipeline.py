@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from optgesture.degrade import classify, next_step
+from optgesture.degrade import classify, next_step, with_steps
 from optgesture.errors import SolveError, UnreachableTargetsError
 from optgesture.goals import GoalSet
 from optgesture.legibility.cost import image_term
@@ -139,7 +139,10 @@ def solve(spec: LoadedSpec | str | Path, initial: np.ndarray | None = None) -> R
             kind = "workspace" if isinstance(exc, UnreachableTargetsError) else "limits"
             step = _degrade(loaded, original, kind, str(exc))
             if step is None:
-                raise
+                final = with_steps(exc, steps)
+                if final is exc:
+                    raise
+                raise final from exc
         else:
             failed = [c.name for c in result.report.failures]
             if result.verified or "keyword_sync" in failed:

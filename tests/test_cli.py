@@ -252,3 +252,24 @@ def test_unknown_option_is_a_usage_error():
     result = invoke("validate", REFERENCE, "--frobnicate")
     assert result.exit_code == 2
     assert "Traceback" not in result.stderr
+
+
+@pytest.mark.parametrize("verbose, shown", [(0, False), (1, False), (2, True)])
+def test_toppra_warnings_are_shown_only_when_debugging(verbose, shown, capsys):
+    """optgesture recovers from TOPP-RA's failures itself: their warnings are shown at -vv."""
+    import logging
+
+    root, toppra = logging.getLogger(), logging.getLogger("toppra")
+    saved = root.handlers[:], root.level, toppra.level
+    try:
+        root.handlers.clear()
+        cli._setup_logging(verbose)
+        logging.getLogger("toppra.algorithm").warning("A numerical error occurs: test")
+        logging.getLogger("toppra.algorithm").error("a toppra error: test")
+        logging.getLogger("optgesture.timing.retime").warning("an optgesture warning: test")
+    finally:
+        root.handlers[:], toppra.level = saved[0], saved[2]
+        root.setLevel(saved[1])
+    text = capsys.readouterr().err
+    assert ("A numerical error occurs" in text) is shown
+    assert "a toppra error" in text and "an optgesture warning" in text

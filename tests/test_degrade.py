@@ -88,3 +88,22 @@ def test_disabled_degradation_fails_as_given():
                 degradation={"enabled": False},
             )
         )
+
+
+def test_still_out_of_reach_after_degrading_says_what_was_tried():
+    """A ball far out of reach: shrunk to min_scale, still out; the error says so."""
+    data = _ball(
+        object={"primitive": "sphere", "size": 0.4, "centre": [1.3, 0.0, 0.8]},
+        degradation={"min_scale": 0.6},
+    )
+    with pytest.raises(UnreachableTargetsError) as info:
+        _solve(data)
+    exc = info.value
+    assert (exc.source, exc.key) == ("spec.yaml", "object.centre")
+    assert exc.targets and "out of the arms' reach" in exc.reason
+    # 0.4 -> 0.32 -> 0.256 (0.2048 would be below 0.6 x 0.4)
+    assert str(exc).endswith("after 2 degradation steps (object.size 0.4 -> 0.256)")
+    assert "\n" not in str(exc)
+    with pytest.raises(UnreachableTargetsError) as plain:
+        _solve({**data, "degradation": {"enabled": False}})
+    assert "degradation" not in str(plain.value)  # nothing tried, nothing said

@@ -310,3 +310,76 @@ def test_toppra_velocities_are_remembered_per_path_and_limits(monkeypatch):
     np.testing.assert_array_equal(again.positions, fresh.positions)
     np.testing.assert_array_equal(again.knot_times, fresh.knot_times)
     assert first.minimal_duration == again.minimal_duration > other.minimal_duration * 0.8
+
+
+# A Pepper retraction (two free knots, then rest) on which toppra's seidel solver fails at the
+# grid point 1.6e-5 from the end ("controllable set at step 66 / 68 can't be computed").
+PEPPER_RETRACTION = np.array(
+    [
+        [0.30932819066991046, 0.2696216017642337, -0.6267479277189817, -1.315194623178686,
+         -0.15707813051396996, 0.5469294819167642, -0.05872664007493089, 0.9853267686589797,
+         1.3006325299045574, 0.07689923008363501],
+        [0.5254859896648555, 0.18553288268988424, -0.9010280933410519, -1.1232668795533143,
+         -0.0792362290747209, 0.6354553754073341, -0.0767239502829035, 1.0725019079503457,
+         1.1181468272434703, 0.034321190802979566],
+        [0.8, 0.15, -1.2, -0.9, 0.0, 0.8, -0.15, 1.2, 0.9, 0.0],
+    ]
+)  # fmt: skip
+PEPPER_VMAX = np.array([3.66999, 4.61378, 3.66999, 4.61378, 8.69175] * 2)
+PEPPER_AMAX = np.full(10, 4.0)
+
+
+def test_a_path_toppra_fails_on_is_timed_on_the_near_uniform_grid(caplog):
+    import logging
+
+    with caplog.at_level(logging.INFO, logger="optgesture.timing.retime"):
+        r = retime(PEPPER_RETRACTION, PEPPER_VMAX, PEPPER_AMAX)
+    vr, ar = max_ratio(r, PEPPER_VMAX, PEPPER_AMAX)
+    assert vr <= 1 + TOL and ar <= 1 + TOL and max(vr, ar) > 0.99  # time-optimal: one saturates
+    np.testing.assert_allclose(r.positions[[0, -1]], PEPPER_RETRACTION[[0, -1]], atol=1e-9)
+    np.testing.assert_allclose(r.velocities[[0, -1]], 0.0, atol=1e-9)
+    fell_back = "near-uniform" in caplog.text
+    # toppra 0.6 fails on the refined grid here; should a later one not, nothing is retried
+    assert fell_back == (not _refined_grid_works(PEPPER_RETRACTION))
+
+
+def _refined_grid_works(q: np.ndarray) -> bool:
+    """Whether TOPP-RA times ``q`` on the refined grid (the fallback made impossible)."""
+    import importlib
+
+    module = importlib.import_module("optgesture.timing.retime")
+    real = module.build_path
+    module.build_path = lambda *a: real(*a[:5], True)
+    try:
+        module.retime(q, PEPPER_VMAX, PEPPER_AMAX)
+    except RetimingError:
+        return False
+    finally:
+        module.build_path = real
+    return True
+
+
+def test_fallback_grid_only_after_a_failure(monkeypatch):
+    import importlib
+
+    module = importlib.import_module("optgesture.timing.retime")
+    real = module._toppra_velocities
+    grids = []
+
+    def refuse_refined(path, vlim, alim):
+        grids.append(len(path.gridpoints))
+        if 1.0 - path.gridpoints[-2] < 1e-3 * (1.0 - path.gridpoints[-3]) * 10:
+            raise RetimingError("TOPP-RA failed: refused in the test")
+        return real(path, vlim, alim)
+
+    q = smooth_path(12, 7, 3)
+    plain = retime(q, VMAX7, AMAX7, duration=8.0)
+    monkeypatch.setattr(module, "_toppra_velocities", refuse_refined)
+    again = retime(q, VMAX7, AMAX7, duration=8.0)
+    assert len(grids) >= 2 and grids[1] < grids[0]  # the refined grid, then the plain one
+    vr, ar = max_ratio(again, VMAX7, AMAX7)
+    assert vr <= 1 + TOL and ar <= 1 + TOL
+    assert again.duration == pytest.approx(8.0, abs=1e-9)
+    # the refined ends time the start and stop more finely: the optimum is no longer there
+    assert plain.minimal_duration <= again.minimal_duration * (1 + 1e-3)
+    np.testing.assert_allclose(again.evaluate(again.knot_times), q, atol=1e-6)

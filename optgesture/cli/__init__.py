@@ -46,6 +46,9 @@ def _setup_logging(verbose: int) -> None:
     handler = RichHandler(console=err, show_path=False)
     handler.setLevel(level)  # also for records of libraries that set their loggers' levels
     logging.basicConfig(level=level, format="%(message)s", handlers=[handler])
+    # optgesture handles TOPP-RA's failures itself (another grid, or a RetimingError that says
+    # why): toppra's own warnings about them are noise unless debugging
+    logging.getLogger("toppra").setLevel(logging.WARNING if verbose >= 2 else logging.ERROR)
 
 
 def _bad_input(exc: Exception) -> typer.Exit:

@@ -140,6 +140,7 @@ def build_path(
     n_grid: int,
     ramp_fraction: float,
     interpolation: str = "cubic",
+    refine_ends: bool = True,
 ) -> KnotPath:
     """Spline through the distinct knots and a knot-aligned, near-uniform TOPP-RA grid.
 
@@ -157,6 +158,8 @@ def build_path(
         n_grid: target number of grid intervals over the whole path.
         ramp_fraction: estimated fraction of the path covered while speeding up from rest [-].
         interpolation: ``cubic`` (C2 spline) or ``pchip`` (shape-preserving, C1).
+        refine_ends: split the end grid intervals as above; False keeps the near-uniform
+            grid (the fallback where TOPP-RA fails on the refined ends).
 
     Returns:
         The :class:`KnotPath`.
@@ -171,8 +174,10 @@ def build_path(
     pieces = [np.linspace(a, b, m + 1)[1:] for a, b, m in zip(ss[:-1], ss[1:], counts, strict=True)]
     full = np.concatenate([np.zeros(1), *pieces])
     full[-1] = 1.0
-    head = full[1] * _end_fractions(full[1], ramp_fraction)
-    tail = 1.0 - (1.0 - full[-2]) * _end_fractions(1.0 - full[-2], ramp_fraction)[::-1]
+    head = tail = np.zeros(0)
+    if refine_ends:
+        head = full[1] * _end_fractions(full[1], ramp_fraction)
+        tail = 1.0 - (1.0 - full[-2]) * _end_fractions(1.0 - full[-2], ramp_fraction)[::-1]
     grid = np.concatenate((full[:1], head, full[1:-1], tail, full[-1:]))
     index = np.concatenate(([0], np.cumsum(counts)))  # index of each distinct knot in ``full``
     index[1:] += head.size

@@ -180,7 +180,18 @@ def retime(
     key = (q.tobytes(), params.tobytes(), interpolation, vunit.tobytes(), aunit.tobytes())
     scale = 1.0
     for attempt in range(MAX_ATTEMPTS):
-        sd = _memo_velocities(memo, (*key, scale), path, vunit * scale, aunit * scale) / tau
+        try:
+            sd = _memo_velocities(memo, (*key, scale), path, vunit * scale, aunit * scale)
+        except RetimingError as exc:
+            if key[-1] == "uniform ends":
+                raise
+            # toppra's seidel solver can fail on the point a hair from a path end, where
+            # q'(s) is ~1e-5 of q''(s): the near-uniform grid does without it
+            logger.info("%s on the refined grid; again on the near-uniform one", exc)
+            path = build_path(q, params, _n_grid(n_distinct), ramp, interpolation, False)
+            key = (*key, "uniform ends")
+            sd = _memo_velocities(memo, (*key, scale), path, vunit * scale, aunit * scale)
+        sd = sd / tau
         minimal = float(grid_times(path.gridpoints, sd)[-1])
         feasible = requested is None or requested >= minimal * (1.0 - DURATION_TOLERANCE)
         total = minimal
