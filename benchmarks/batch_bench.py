@@ -23,6 +23,9 @@ structure: the ball's centre moved by up to a few cm, ``timing.duration`` among 
 2b. warm starts (``optgesture batch --warm-start anchor``; the reference class is one group,
    whose anchor is the first job): serially, with and without jit, and on a fresh
    ``LocalPool(workers)`` (the anchor alone, then the others: their steady throughput);
+2c. where the time goes: the median per problem of each pipeline stage (the rows'
+   ``<stage>_time_s``, :mod:`optgesture.stopwatch`), Ipopt's own share, and the throughput
+   left if all but Ipopt and the collision check took no time;
 3. the targets of the issue (>= 20 problems/s per core with solver reuse; Dask LocalCluster
    within 15% of the local pool), and the machine.
 
@@ -66,6 +69,7 @@ from optgesture.batch.warm import KNOTS_FILE, depend, parse_knots  # noqa: E402
 from optgesture.errors import MissingExtraError, SchedulerError  # noqa: E402
 from optgesture.optimize import problem  # noqa: E402
 from optgesture.spec.load import read_yaml  # noqa: E402
+from optgesture.stopwatch import STAGES  # noqa: E402
 
 SPEC = ROOT / "problems" / "pr2_ball.yaml"
 
@@ -382,6 +386,44 @@ def not_verified(runs: list[Run]) -> list[str]:
     return lines
 
 
+def stage_table(runs: list[Run]) -> list[str]:
+    """Median time per problem of each pipeline stage (the rows' ``<stage>_time_s``), and the
+    per-core throughput that the target's 1 / TARGET_PER_CORE s per problem leaves."""
+    budget = 1e3 / TARGET_PER_CORE
+    lines = [
+        "Where the time goes, serial (median per problem of the rows' <stage>_time_s [ms]; "
+        f"the target allows {budget:.0f} ms a problem)"
+    ]
+    hdr = f"{'stage':12s}" + "".join(f" {r.label[8:][:24]:>26s}" for r in runs)
+    lines += [hdr, "-" * len(hdr)]
+    for name in (*STAGES, "ipopt", "other", "total"):
+        cells = []
+        for r in runs:
+            if name == "ipopt":  # Ipopt's own time, part of "optimize"
+                vals = r.column("solve_time_s")
+            elif name == "total":
+                vals = r.column("wall_time_s")
+            elif name == "other":  # outside the stages: the trajectory file's text, the row
+                vals = [
+                    float(x["wall_time_s"]) - sum(float(x[f"{s}_time_s"]) for s in STAGES)
+                    for x in r.rows
+                    if x.get("prepare_time_s") is not None
+                ]
+            else:
+                vals = r.column(f"{name}_time_s")
+            cells.append(f" {fmt(1e3 * statistics.median(vals), '.1f', 26) if vals else '-':>26s}")
+        lines.append(f"{name:12s}" + "".join(cells))
+    last = runs[-1]
+    ipopt = statistics.median(last.column("solve_time_s") or [float("nan")])
+    coll = statistics.median(last.column("collisions_time_s") or [float("nan")])
+    lines.append(
+        f"  {last.label}: Ipopt alone {1e3 * ipopt:.0f} ms and the collision check "
+        f"{1e3 * coll:.0f} ms a problem (medians): {1 / (ipopt + coll):.1f} problems/s per core "
+        "if everything else took no time"
+    )
+    return lines
+
+
 # --------------------------------------------------------------------------------------------
 # main
 
@@ -518,6 +560,10 @@ def run(args: argparse.Namespace) -> None:
             "  note: more than one build per problem; build_time_s holds only the last "
             "solver's build, so the 'without reuse' stage time is understated"
         )
+    print()
+
+    # where the time goes ----------------------------------------------------------------------
+    print("\n".join(stage_table([reuse, *warm_runs])))
     print()
 
     # parallel details -------------------------------------------------------------------------

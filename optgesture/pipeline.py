@@ -37,6 +37,7 @@ from optgesture.retries import solve_with_retries
 from optgesture.robot.model import Robot
 from optgesture.shapes import Samples
 from optgesture.spec import LoadedSpec, load_spec
+from optgesture.stopwatch import recording, stage
 from optgesture.timing import TimedPath
 from optgesture.timing.checks import stroke_interval, timing_checks
 from optgesture.timing.phases import Schedule, schedule
@@ -78,6 +79,8 @@ class Result:
             failure, why, key, from, to. ``loaded`` is the spec as finally solved;
             ``path.stats`` counts the final solve, and ``discarded_iterations`` and
             ``discarded_solve_time`` [s] the Ipopt work of the attempts degradation replaced.
+        stage_times: wall time per stage [s] (:mod:`optgesture.stopwatch`), over every
+            attempt, degraded ones included.
 
     """
 
@@ -92,6 +95,7 @@ class Result:
     audience: Audience | None = None
     schedule: Schedule | None = None
     degradation: list[dict] = field(default_factory=list)
+    stage_times: dict[str, float] = field(default_factory=dict)
 
     @property
     def verified(self) -> bool:
@@ -128,7 +132,16 @@ def solve(spec: LoadedSpec | str | Path, initial: np.ndarray | None = None) -> R
         SolveError: the optimization did not converge, even after degrading.
 
     """
-    loaded = spec if isinstance(spec, LoadedSpec) else load_spec(spec)
+    with recording() as times:
+        result = _solve(spec, initial)
+    result.stage_times.update(times)
+    return result
+
+
+def _solve(spec: LoadedSpec | str | Path, initial: np.ndarray | None) -> Result:
+    """:func:`solve` (see there), in a recording of its stages' times."""
+    with stage("prepare"):
+        loaded = spec if isinstance(spec, LoadedSpec) else load_spec(spec)
     original, steps = loaded, []
     discarded = {"iterations": 0, "solve_time": 0.0}  # the Ipopt work of degraded attempts
     while True:
@@ -180,40 +193,41 @@ def _degrade(loaded: LoadedSpec, original: LoadedSpec, kind: str, why: str):
 
 def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result:
     """One solve of one spec: every stage, verification included (no degradation)."""
-    s = loaded.spec
-    speech = speech_of(loaded)
-    robot = resolve_robot(loaded)
-    obj = place_object(loaded, robot)
-    audience = audience_of(loaded, robot, obj)
-    obj, view = orient_object(loaded, obj, audience)
-    loaded = resolve_view(loaded, obj, audience)  # the output names what was chosen
-    s = loaded.spec
-    samples = sample_object(loaded, obj, robot)
-    goals = make_goals(loaded, robot, obj, samples)  # also checks the knots against the tuples
-    K = s.optimization.knots or goals.n_tuples  # the stroke's
-    step = None
-    if s.timing.duration is not None:
-        step = robot.velocity_limits * s.timing.duration / max(K - 1, 1)
-    K_all, _, kt = knot_layout(s.optimization, goals.n_tuples, s.timing.phases)
-    image = None
-    leg = s.legibility
-    if leg.weight > 0 or leg.chord_weight > 0:
-        image = image_term(
-            audience,
-            goals.positions,
-            np.array(kt),
-            K_all,
-            leg.weight * s.optimization.weights.position,
-            leg.chord_weight,
-            depth_only=True,
-        )
-    sight = None
-    if leg.visibility:  # keep the hands' lines of sight clear at the stroke's knots
-        stroke_knots = np.arange(kt[0], kt[-1] + 1)
+    with stage("prepare"):
+        s = loaded.spec
+        speech = speech_of(loaded)
+        robot = resolve_robot(loaded)
+        obj = place_object(loaded, robot)
+        audience = audience_of(loaded, robot, obj)
+        obj, view = orient_object(loaded, obj, audience)
+        loaded = resolve_view(loaded, obj, audience)  # the output names what was chosen
+        s = loaded.spec
+        samples = sample_object(loaded, obj, robot)
+        goals = make_goals(loaded, robot, obj, samples)  # also checks the knots against the tuples
+        K = s.optimization.knots or goals.n_tuples  # the stroke's
+        step = None
+        if s.timing.duration is not None:
+            step = robot.velocity_limits * s.timing.duration / max(K - 1, 1)
+        K_all, _, kt = knot_layout(s.optimization, goals.n_tuples, s.timing.phases)
+        image = None
+        leg = s.legibility
+        if leg.weight > 0 or leg.chord_weight > 0:
+            image = image_term(
+                audience,
+                goals.positions,
+                np.array(kt),
+                K_all,
+                leg.weight * s.optimization.weights.position,
+                leg.chord_weight,
+                depth_only=True,
+            )
+        sight = None
+        if leg.visibility:  # keep the hands' lines of sight clear at the stroke's knots
+            stroke_knots = np.arange(kt[0], kt[-1] + 1)
 
-        def sight(X: np.ndarray) -> tuple[dict, float]:
-            rows, worst, _ = sight_rows(robot, audience, X, stroke_knots)
-            return rows, worst
+            def sight(X: np.ndarray) -> tuple[dict, float]:
+                rows, worst, _ = sight_rows(robot, audience, X, stroke_knots)
+                return rows, worst
 
     if initial is not None and np.shape(initial) != (K_all, robot.nv):
         log.info(
@@ -226,13 +240,14 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
         initial = None
     path, timed, report = solve_with_retries(loaded, robot, goals, step, image, sight, initial)
     target_times = timed.knot_times[path.knot_of_tuple]
-    plan = schedule(
-        timed,
-        stroke_interval(timed, path.knot_of_tuple),
-        target_times,
-        speech,
-        s.timing.stroke_budget,
-    )
+    with stage("legibility"):  # the schedule: what is said when
+        plan = schedule(
+            timed,
+            stroke_interval(timed, path.knot_of_tuple),
+            target_times,
+            speech,
+            s.timing.stroke_budget,
+        )
     metrics = dict(report.metrics)
     metrics.update({f"{k}_s": v for k, v in plan.phases.items()})
     if view is not None:
@@ -241,19 +256,21 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
         )
     checks = list(report.checks) + timing_checks(s.timing, plan, target_times, timed)
     if s.verify.collisions != "off":
-        check, found = verify_collisions(
-            robot, timed.times, timed.positions, s.verify.collisions, s.verify.collision_rate
-        )
+        with stage("collisions"):
+            check, found = verify_collisions(
+                robot, timed.times, timed.positions, s.verify.collisions, s.verify.collision_rate
+            )
         checks.append(check)
         metrics.update(found)
-    if s.object.keyframes is not None:  # a use gesture: its shape is the keyframes' path
-        shape = keyframe_path(goals.positions)
-    else:
-        shape = shape_points(obj.mesh, obj.T_base_object, s.sampling.mode, audience.direction)
-    metrics.update(
-        legibility_metrics(robot, audience, timed.times, timed.positions, plan.stroke, shape)
-    )
-    metrics["dimensionless_jerk"] = dimensionless_jerk(timed.times, timed.positions)
+    with stage("legibility"):
+        if s.object.keyframes is not None:  # a use gesture: its shape is the keyframes' path
+            shape = keyframe_path(goals.positions)
+        else:
+            shape = shape_points(obj.mesh, obj.T_base_object, s.sampling.mode, audience.direction)
+        metrics.update(
+            legibility_metrics(robot, audience, timed.times, timed.positions, plan.stroke, shape)
+        )
+        metrics["dimensionless_jerk"] = dimensionless_jerk(timed.times, timed.positions)
     report = Report(tuple(checks), report.targets, metrics)
     log.info("%s: %s", loaded.name, report.summary())
     return Result(loaded, robot, obj, samples, goals, path, timed, report, audience, plan)

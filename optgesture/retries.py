@@ -21,6 +21,7 @@ from optgesture.optimize.solve import JointPath, optimize
 from optgesture.robot.model import Robot
 from optgesture.spec import LoadedSpec
 from optgesture.spec.schema import OptimizationSpec
+from optgesture.stopwatch import stage
 from optgesture.timing import TimedPath, retime
 from optgesture.timing.phases import with_phases
 from optgesture.verify import Report, verify
@@ -62,9 +63,10 @@ def solve_with_retries(
     for attempt in range(1, MAX_ATTEMPTS + 1):
         avoid = opt.avoid_collisions and loaded.spec.verify.collisions != "off"
         if opt.planner == "sequential":
-            path = plan_sequential(
-                robot, goals, opt, step, midpoints, previous, avoid, image, phases
-            )
+            with stage("avoidance"):  # the arms' solves count to "optimize"
+                path = plan_sequential(
+                    robot, goals, opt, step, midpoints, previous, avoid, image, phases
+                )
         else:
             path = optimize(
                 robot,
@@ -77,18 +79,19 @@ def solve_with_retries(
                 phases=phases,
             )
             if avoid or sight is not None:
-                path = avoid_collisions(
-                    robot,
-                    goals,
-                    opt,
-                    path,
-                    step_limit=step,
-                    midpoints=midpoints,
-                    image=image,
-                    phases=phases,
-                    pairs=None if avoid else np.zeros(0, int),
-                    extra=sight,
-                )
+                with stage("avoidance"):
+                    path = avoid_collisions(
+                        robot,
+                        goals,
+                        opt,
+                        path,
+                        step_limit=step,
+                        midpoints=midpoints,
+                        image=image,
+                        phases=phases,
+                        pairs=None if avoid else np.zeros(0, int),
+                        extra=sight,
+                    )
         timed, report = _retime_and_verify(loaded, robot, goals, path, opt, image)
         attempts.append(
             {

@@ -17,6 +17,7 @@ from scipy.interpolate import CubicHermiteSpline
 from optgesture.goals.goalset import GoalSet
 from optgesture.report import Check, Report
 from optgesture.robot.model import Robot
+from optgesture.stopwatch import timed
 
 LIMIT_RTOL = 1e-6
 POSITION_ATOL = 1e-9
@@ -33,6 +34,7 @@ def _ratio_check(name: str, values: np.ndarray, limits: np.ndarray, names, unit:
     return Check(name, worst <= 1 + LIMIT_RTOL, worst, 1.0, detail)
 
 
+@timed("verify")
 def verify(
     robot: Robot,
     times: np.ndarray,

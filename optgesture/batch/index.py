@@ -1,7 +1,8 @@
 """The batch index: one CSV row of metrics per problem.
 
 Columns: ``name``, ``status`` (verified, unverified, failed, invalid, error), ``message``,
-then the solve's figures (robot, object, iterations, times [s], durations [s], errors [mm],
+then the solve's figures (robot, object, iterations, times [s] (the wall time, then its share per
+stage: :mod:`optgesture.stopwatch`), durations [s], errors [mm],
 [deg], legibility, dimensionless jerk...) in a fixed order, then any other metric sorted by
 name. A problem that did not solve leaves its metric cells empty. Floats are written with
 Python's shortest round-trip ``repr``; ``pandas.read_csv`` reads the file as is.
@@ -15,6 +16,7 @@ from pathlib import Path
 from typing import Any
 
 from optgesture.io.atomic import write_atomic
+from optgesture.stopwatch import STAGES
 
 FIRST = (
     "name",
@@ -30,6 +32,7 @@ FIRST = (
     "build_time_s",
     "solver_reused",
     "wall_time_s",
+    *(f"{stage}_time_s" for stage in STAGES),  # where the wall time went
     "duration_s",
     "minimal_duration_s",
     "requested_duration_s",

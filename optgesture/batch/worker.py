@@ -72,6 +72,8 @@ def result_row(result: Any) -> dict[str, Any]:
         "degraded": len(result.degradation),
         "failed_checks": " ".join(c.name for c in result.report.failures),
     }
+    for name, spent in result.stage_times.items():  # where the wall time went
+        row[f"{name}_time_s"] = spent
     for k, v in sorted(result.report.metrics.items()):
         if isinstance(v, bool | int | float | str) and k not in row:
             row[k] = v

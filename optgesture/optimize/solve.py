@@ -26,6 +26,7 @@ from optgesture.optimize.problem import (
 )
 from optgesture.robot.model import Robot
 from optgesture.spec.schema import OptimizationSpec
+from optgesture.stopwatch import timed
 
 log = logging.getLogger(__name__)
 
@@ -108,6 +109,7 @@ def _slots(
     return P.ravel(order="F"), lb
 
 
+@timed("optimize")
 def optimize(
     robot: Robot,
     goals: GoalSet,

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from optgesture.errors import RetimingError
+from optgesture.stopwatch import timed
 from optgesture.timing.retime import TimedPath, _frozen, _sample_times, retime
 from optgesture.timing.speech import Speech
 
@@ -94,6 +95,7 @@ def _shares(paths, stroke_ids, v, a, rate, memo) -> dict[int, float]:
     return {i: t[i] / total for i in stroke_ids}
 
 
+@timed("retime")
 def with_phases(
     knots: np.ndarray,
     first: int,

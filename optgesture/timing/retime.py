@@ -30,6 +30,7 @@ from typing import Any
 import numpy as np
 
 from optgesture.errors import RetimingError
+from optgesture.stopwatch import timed
 from optgesture.timing.path import (
     INTERPOLATIONS,
     KnotPath,
@@ -111,6 +112,7 @@ class TimedPath:
         return np.asarray(self.trajectory(np.atleast_1d(t), order)).reshape(t.shape + (-1,))
 
 
+@timed("retime")
 def retime(
     knots: np.ndarray,
     velocity_limits: np.ndarray,
