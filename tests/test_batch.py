@@ -6,6 +6,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -267,3 +268,93 @@ def test_same_structure_reuses_the_solver_and_changes_nothing(tmp_path):
     assert second["solver_reused"] is True and second["build_time_s"] == 0.0
     alone = solve(b.loaded())  # the same result as a solve of its own
     np.testing.assert_array_equal(_positions(tmp_path, "reuse_b"), alone.timed.positions)
+
+
+def _pool_workers(parent: int) -> list[int]:
+    """Pids of the process pool workers (multiprocessing spawn children) of ``parent``."""
+    out = []
+    for stat in Path("/proc").glob("[0-9]*/stat"):
+        try:
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+            cmdline = (stat.parent / "cmdline").read_bytes()
+        except OSError:
+            continue
+        if int(fields[1]) == parent and b"spawn_main" in cmdline:
+            out.append(int(stat.parent.name))
+    return out
+
+
+def _gone(pid: int) -> bool:
+    try:
+        state = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[0]
+    except OSError:
+        return True
+    return state in ("Z", "X")  # a zombie has exited (nobody reaped it yet)
+
+
+def _wait_gone(pids: list[int], seconds: float) -> list[int]:
+    deadline = time.time() + seconds
+    while time.time() < deadline and not all(_gone(p) for p in pids):
+        time.sleep(0.1)
+    return [p for p in pids if not _gone(p)]
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
+def test_pool_workers_end_with_a_killed_batch_process(tmp_path):
+    """SIGKILL leaves no cleanup to run: the workers notice their parent is gone."""
+    script = (
+        "import os, signal, time\n"
+        "from optgesture.batch.backends import LocalPool\n"
+        "pool = LocalPool(2)._new_pool()\n"
+        "futures = [pool.submit(time.sleep, 60) for _ in range(2)]\n"
+        "time.sleep(1.0)\n"
+        "print(' '.join(map(str, pool._processes)), flush=True)\n"
+        "os.kill(os.getpid(), signal.SIGKILL)\n"
+    )
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    done = subprocess.run(
+        [sys.executable, "-c", script], env=env, capture_output=True, text=True, timeout=60
+    )
+    assert done.returncode == -signal.SIGKILL
+    workers = [int(p) for p in done.stdout.split()]
+    assert len(workers) == 2
+    assert _wait_gone(workers, 10.0) == []  # not 60 s of sleep, nor forever
+
+
+@pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="reads /proc")
+def test_sigterm_stops_a_pool_batch_like_ctrl_c_and_it_resumes(tmp_path):
+    sweep = write_yaml(
+        tmp_path,
+        f"""
+        sweep:
+          base: {BALL}
+          name: t
+          grid:
+            sampling.n: [8, 12, 16, 20, 24, 28]
+        """,
+    )
+    out = tmp_path / "out"
+    env = {k: v for k, v in os.environ.items() if k not in ("FORCE_COLOR",)}
+    env["PYTHONPATH"] = str(ROOT)
+    cmd = [sys.executable, "-m", "optgesture", "batch", str(sweep), "-o", str(out), "-j", "2"]
+    proc = subprocess.Popen(
+        cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True
+    )
+    deadline = time.time() + 120
+    while time.time() < deadline and not list(out.glob(f"*/{ROW_FILE}")):
+        time.sleep(0.05)
+    workers = _pool_workers(proc.pid)
+    assert len(workers) == 2
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 128 + signal.SIGTERM
+    assert "interrupted (SIGTERM): finished problems are kept" in err
+    assert "Traceback" not in err
+    assert _wait_gone(workers, 10.0) == []  # stopped, not left to finish their problems
+    finished = sorted(p.parent.name for p in out.glob(f"*/{ROW_FILE}"))
+    assert 1 <= len(finished) < 6
+    assert not list(out.rglob("*.tmp"))
+    again = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
+    assert again.returncode == 0, again.stderr
+    assert f"{len(finished)} problems finished earlier: skipped" in again.stderr
+    assert {r["status"] for r in read_index(out / "index.csv")} == {"verified"}

@@ -12,6 +12,8 @@ from __future__ import annotations
 import logging
 import multiprocessing
 import os
+import threading
+import time
 from abc import ABC, abstractmethod
 from collections.abc import Callable, Iterable, Iterator
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -38,6 +40,27 @@ LOCAL_WORKER_CONFIG: dict[str, Any] = {
     "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,  # None: unset
     "distributed.worker.profile.enabled": False,
 }
+
+
+#: How often a pool worker checks that the batch process is still there [s].
+PARENT_CHECK_PERIOD = 0.5
+
+
+def _exit_with_parent(parent: int) -> None:
+    """Pool initializer: end this worker once the process that started it is gone.
+
+    A killed batch (SIGKILL, or SIGTERM without the CLI's handler) runs no cleanup, and the
+    pool's workers, which hold both ends of their job queue's pipe, would wait for jobs
+    forever; an orphan is re-parented, so its parent pid changes.
+    """
+
+    def watch() -> None:
+        while True:
+            time.sleep(PARENT_CHECK_PERIOD)
+            if os.getppid() != parent:
+                os._exit(1)
+
+    threading.Thread(target=watch, name="optgesture-parent-watch", daemon=True).start()
 
 
 def _crashed(job: Job, why: str) -> Outcome:
@@ -98,7 +121,12 @@ class LocalPool(Backend):
         for var in THREAD_VARS:
             os.environ.setdefault(var, "1")
         ctx = multiprocessing.get_context("spawn")
-        return ProcessPoolExecutor(max_workers=self.workers, mp_context=ctx)
+        return ProcessPoolExecutor(
+            max_workers=self.workers,
+            mp_context=ctx,
+            initializer=_exit_with_parent,
+            initargs=(os.getpid(),),
+        )
 
     def _restart(self) -> None:
         assert self._pool is not None
@@ -122,8 +150,8 @@ class LocalPool(Backend):
             yield from self._drain(queue, fn)
             done = True
         finally:
-            if not done:
-                self.close()
+            if not done:  # abandoned (interrupted): the problems in flight are not awaited
+                self._stop()
 
     def _alone(self, job: Job, fn: Task) -> Outcome:
         """Run a suspect by itself: if the pool breaks now, this job broke it."""
@@ -171,6 +199,19 @@ class LocalPool(Backend):
         if self._pool is not None:
             self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None
+
+    def _stop(self) -> None:
+        """End the workers now, their running jobs with them (nothing of theirs is written)."""
+        if self._pool is None:
+            return
+        # the executor has no public way to stop a running task before Python 3.14
+        processes = list(getattr(self._pool, "_processes", {}).values())
+        self._pool.shutdown(wait=False, cancel_futures=True)
+        for proc in processes:
+            proc.terminate()
+        for proc in processes:
+            proc.join(timeout=5)
+        self._pool = None
 
 
 class DaskBackend(Backend):
@@ -222,28 +263,37 @@ class DaskBackend(Backend):
         from distributed import as_completed
 
         queue = list(jobs)[::-1]
-        flight = {}
+        flight: dict[str, tuple[Job, Any]] = {}
         pending = as_completed()
 
         def submit() -> None:
             job = queue.pop()
             # pure=False: a fresh key each time (a reused key could return an earlier result)
             fut = self._client.submit(fn, job, pure=False)
-            flight[fut.key] = job
+            flight[fut.key] = (job, fut)
             pending.add(fut)
 
-        while queue and len(flight) < 2 * self.workers:
-            submit()
-        for fut in pending:
-            job = flight.pop(fut.key)
-            try:
-                outcome = fut.result()
-            except Exception as exc:  # KilledWorker, a lost connection, the task raised
-                outcome = _crashed(job, f"the Dask task failed: {describe(exc)}")
-            fut.release()
-            yield job, outcome
-            if queue:
+        done = False
+        try:
+            while queue and len(flight) < 2 * self.workers:
                 submit()
+            for fut in pending:
+                job, _ = flight.pop(fut.key)
+                try:
+                    outcome = fut.result()
+                except Exception as exc:  # KilledWorker, a lost connection, the task raised
+                    outcome = _crashed(job, f"the Dask task failed: {describe(exc)}")
+                fut.release()
+                yield job, outcome
+                if queue:
+                    submit()
+            done = True
+        finally:
+            if not done and flight:  # abandoned (interrupted): the cluster need not go on
+                try:
+                    self._client.cancel([f for _, f in flight.values()])
+                except Exception as exc:  # the connection may be what failed
+                    log.debug("cancelling %d Dask tasks failed: %s", len(flight), exc)
 
     def close(self) -> None:
         """Close the client, and the LocalCluster if this backend started one."""

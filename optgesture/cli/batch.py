@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import os
+import signal
+import threading
 from pathlib import Path
 from typing import Annotated
 
@@ -132,16 +134,30 @@ def batch(
         failed += outcome.row.get("status") != "verified"
         progress.update(task, advance=1, failed=failed)
 
+    stopped = {"signal": signal.SIGINT}
+
+    def on_term(signum: int, frame: object) -> None:
+        stopped["signal"] = signal.Signals(signum)
+        raise KeyboardInterrupt  # as Ctrl-C: a cluster's scheduler ends a job with SIGTERM
+
+    main = threading.current_thread() is threading.main_thread()  # signals go to the main one
+    previous = signal.signal(signal.SIGTERM, on_term) if main else None
     try:
         with backend, progress:
             summary = run_batch(
                 todo, output, backend, retry_failed, on_start, on_outcome, warm_start=warm_start
             )
     except KeyboardInterrupt:
-        _cli.err.print("interrupted: finished problems are kept; run the batch again to go on")
-        raise typer.Exit(130) from None
+        _cli.err.print(
+            f"interrupted ({stopped['signal'].name}): finished problems are kept; run the batch "
+            "again to go on"
+        )
+        raise typer.Exit(128 + stopped["signal"]) from None
     except OptGestureError as exc:
         raise _bad_input(exc) from None
+    finally:
+        if main:
+            signal.signal(signal.SIGTERM, previous)
     _print_summary(summary)
     if summary.failures:
         raise typer.Exit(EXIT_FAILED)
