@@ -45,3 +45,18 @@ def test_the_presented_phrase_comes_first():
 
 def test_no_nouns():
     assert noun_phrases("Hello, how are you?") == []
+
+
+@pytest.mark.parametrize(
+    "utterance",
+    [
+        "I bought a guitar yesterday",
+        "We played with a guitar again today!",
+        "She brought the guitar back",
+        "Look at this guitar now",
+    ],
+)
+def test_an_adverb_after_the_noun_ends_the_phrase(utterance):
+    heads = [p.head for p in noun_phrases(utterance)]
+    assert heads[0] == "guitar", heads
+    assert not {"yesterday", "today", "again", "back", "now"} & set(heads)

@@ -56,6 +56,39 @@ NUMBERS = {
     "both",
     "all",
 }
+# subject pronouns: the word after one is its verb ("she brought the guitar")
+SUBJECTS = {"i", "you", "we", "they", "he", "she", "it"}
+# adverbs (of time, place, degree) that end a noun phrase: "a guitar yesterday" is a guitar
+ADVERBS = {
+    "yesterday",
+    "today",
+    "tomorrow",
+    "tonight",
+    "now",
+    "then",
+    "again",
+    "soon",
+    "later",
+    "ago",
+    "once",
+    "twice",
+    "always",
+    "never",
+    "often",
+    "sometimes",
+    "already",
+    "still",
+    "yet",
+    "really",
+    "quite",
+    "almost",
+    "together",
+    "everywhere",
+    "anyway",
+    "home",
+    "away",
+    "back",
+}
 FUNCTION = (
     {
         "is",
@@ -150,6 +183,7 @@ FUNCTION = (
     }
     | DETERMINERS
     | NUMBERS
+    | ADVERBS
 )
 # function words that are nouns after a determiner ("a can", "the present", "a block")
 AMBIGUOUS = {
@@ -242,6 +276,8 @@ def noun_phrases(utterance: str) -> list[NounPhrase]:
 
     def content(j: int) -> bool:
         if not low[j][0].isalpha():
+            return False
+        if j > 0 and low[j - 1] in SUBJECTS:  # "we played ...": a verb follows its subject
             return False
         if low[j] not in FUNCTION:
             return True
