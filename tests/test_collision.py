@@ -503,3 +503,31 @@ def test_refine_minimum_is_exact():
     assert sub.min() == truth.min()
     assert np.argmin(sub) == np.argmin(truth)
     assert exact.sum() < T * P  # the bounds prune some entries
+
+
+def test_refine_minimum_does_not_compute_ties():
+    """A pair whose lower bound is its distance at every sample (PR2's shoulder pan links
+    and the base: hull and mesh equal to 1e-17 m): one chunk, not every sample."""
+    from optgesture.collision.bounds import TIE, refine_minimum
+
+    rng = np.random.default_rng(8)
+    T = 1200
+    truth = np.column_stack([np.full(T, 0.01821036605834958), 0.05 + rng.uniform(0, 0.01, T)])
+    lower = truth.copy()
+    lower[:, 0] = np.nextafter(truth[:, 0], 0.0)  # the hull's distance, a rounding below
+    lower[:, 1] -= 0.02
+    D, exact = lower.copy(), np.zeros((T, 2), dtype=bool)
+    calls = []
+
+    def evaluate(rows, cols):
+        calls.append(len(rows))
+        D[rows, cols], exact[rows, cols] = truth[rows, cols], True
+
+    refine_minimum(D, exact, lower, np.arange(2), evaluate, chunk=32)
+    assert calls == [32]
+    found = np.where(exact, D, np.inf).min()
+    assert truth.min() <= found <= truth.min() + TIE
+    # without the tie tolerance every sample of the tie is computed
+    D, exact, calls = lower.copy(), np.zeros((T, 2), dtype=bool), []
+    refine_minimum(D, exact, lower, np.arange(2), evaluate, chunk=32, tie=0.0)
+    assert sum(calls) >= T - 32

@@ -49,6 +49,14 @@ def tighten(D: np.ndarray, exact: np.ndarray, lower: np.ndarray, S: np.ndarray) 
     D[1:, used] = np.where(E[1:], D[1:, used], tight)
 
 
+#: [m] An entry whose lower bound is within this of the smallest computed distance is not
+#: computed: it could lower the minimum by at most this much. Coal's distances themselves
+#: move by ~1e-7 m with the query pattern. Without it, a pair whose convex hulls touch where
+#: its meshes do (PR2's shoulder pan links and the base: 18.210366 mm at every sample, hull
+#: and mesh equal to 1e-17 m) had its mesh distance computed at every sample.
+TIE = 1e-9
+
+
 def refine_minimum(
     D: np.ndarray,
     exact: np.ndarray,
@@ -56,23 +64,24 @@ def refine_minimum(
     columns: np.ndarray,
     evaluate: Callable[[np.ndarray, np.ndarray], None],
     chunk: int = 32,
+    tie: float = TIE,
 ) -> None:
     """Make the minimum of ``D[:, columns]`` exact (branch and bound on the lower bounds).
 
     Entries are computed in increasing order of their lower bound until no uncomputed entry
-    can be below the smallest computed one. ``evaluate(rows, cols)`` must fill ``D`` and
-    ``exact`` at those entries.
+    can be below the smallest computed one by more than ``tie`` [m]. ``evaluate(rows, cols)``
+    must fill ``D`` and ``exact`` at those entries.
     """
     sub_exact = exact[:, columns]
     best = D[:, columns][sub_exact].min() if sub_exact.any() else np.inf
     sub_lower = lower[:, columns]
-    rows, cols = np.nonzero(~sub_exact & (sub_lower < best))
+    rows, cols = np.nonzero(~sub_exact & (sub_lower < best - tie))
     bounds = sub_lower[rows, cols]
     while rows.size:
         near = np.argpartition(bounds, chunk)[:chunk] if rows.size > chunk else slice(None)
         r, c = rows[near], cols[near]
         evaluate(r, columns[c])
         best = min(best, float(D[r, columns[c]].min()))
-        keep = bounds < best
+        keep = bounds < best - tie
         keep[near] = False
         rows, cols, bounds = rows[keep], cols[keep], bounds[keep]
