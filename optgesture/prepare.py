@@ -25,6 +25,7 @@ from optgesture.errors import (
 from optgesture.goals import GoalSet, build_goalset
 from optgesture.goals.goalset import GoalError
 from optgesture.legibility.stages import view_direction
+from optgesture.robot.config import find_robot_config
 from optgesture.robot.model import Robot, load_robot
 from optgesture.robot.reach import unreachable
 from optgesture.shapes import PRIMITIVES, Samples, load_mesh, make_primitive, normalize, sample
@@ -57,16 +58,44 @@ class PlacedObject:
 
 def resolve_robot(loaded: LoadedSpec) -> Robot:
     """The spec's robot; unknown names and missing config files are SpecErrors on ``robot``."""
+    return load_robot(robot_config_path(loaded))
+
+
+def robot_config_path(loaded: LoadedSpec) -> Path:
+    """The spec's robot config file (nothing is loaded).
+
+    Raises:
+        SpecError: on ``robot``: an unknown name (the bundled ones are listed) or a missing
+            config file.
+
+    """
     try:
-        return load_robot(loaded.spec.robot, loaded.base_dir)
+        return find_robot_config(loaded.spec.robot, loaded.base_dir)
     except UnknownNameError as exc:
         raise SpecError(loaded.source, "robot", str(exc)) from None
     except RobotConfigError as exc:
-        if exc.key or exc.reason != "robot config file not found":
-            raise  # a problem inside the robot config: it names that file and key
         raise SpecError(
             loaded.source, "robot", f"robot config file not found: {exc.source}"
         ) from None
+
+
+def check_files(loaded: LoadedSpec) -> None:
+    """Check that the robot and the mesh the spec names exist, without loading them.
+
+    A sweep checks every problem so, before any runs (:func:`robot_config_path`).
+
+    Raises:
+        SpecError: on ``robot`` or ``object.mesh``.
+
+    """
+    robot_config_path(loaded)
+    mesh = loaded.spec.object.mesh
+    if mesh is not None:
+        path = Path(mesh).expanduser()
+        path = path if path.is_absolute() else loaded.base_dir / path
+        if not path.is_file():
+            what = "is a directory, not a mesh file" if path.is_dir() else "file not found"
+            raise SpecError(loaded.source, "object.mesh", f"{path.name}: {what} ({path})")
 
 
 def keyframe_points(loaded: LoadedSpec, robot: Robot) -> np.ndarray:

@@ -204,3 +204,31 @@ def test_with_jit_sets_the_key_and_changes_the_digest():
     assert all(j.loaded().spec.optimization.jit for j in compiled)
     assert not any(j.loaded().spec.optimization.jit for j in jobs)  # the originals untouched
     assert {j.digest for j in compiled}.isdisjoint({j.digest for j in jobs})
+
+
+@pytest.mark.parametrize(
+    ("axis", "key", "reason"),
+    [
+        ("robot: [pr2, r2d2]", "robot", "unknown robot 'r2d2'; bundled robots are: baxter,"),
+        ("robot: [pr2, my/robot.yaml]", "robot", "robot config file not found"),
+        ("object.mesh: [nothere.obj]", "object.mesh", "nothere.obj: file not found"),
+    ],
+)
+def test_a_robot_or_mesh_that_does_not_exist_is_refused_up_front(tmp_path, axis, key, reason):
+    (tmp_path / "base.yaml").write_text(
+        "robot: pr2\nobject: {mesh: box.obj, size: 0.3}\nsampling: {n: 8}\n"
+    )
+    (tmp_path / "box.obj").write_text("v 0 0 0\n")  # exists; not read by the check
+    path = write_yaml(tmp_path, f"sweep: {{base: base.yaml, grid: {{{axis}}}}}")
+    with pytest.raises(SpecError) as info:
+        collect([str(path)])
+    assert info.value.key == key and reason in str(info.value)
+    assert "spec.yaml [base." in str(info.value)  # the sweep file and the problem are named
+    assert "\n" not in str(info.value)
+
+
+def test_a_plain_spec_naming_a_missing_mesh_is_refused_before_running(tmp_path):
+    bad = write_yaml(tmp_path, "object: {mesh: gone.stl, size: 0.3}\n")
+    with pytest.raises(SpecError) as info:
+        collect([str(bad)])
+    assert info.value.key == "object.mesh" and "gone.stl: file not found" in str(info.value)

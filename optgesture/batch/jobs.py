@@ -40,9 +40,12 @@ def collect(specs: list[str], limit: int | None = DEFAULT_LIMIT) -> list[Job]:
     Raises:
         SweepError: nothing to run, a pattern that matches nothing, more than ``limit``
             problems, two different problems with one name.
-        SpecError: a spec (or an expanded sweep problem) is invalid.
+        SpecError: a spec (or an expanded sweep problem) is invalid, or names a robot or a
+            mesh that does not exist.
 
     """
+    from optgesture.prepare import check_files  # the pipeline's stages: imported when needed
+
     if not specs:
         raise SweepError("<batch>", "", "no spec given")
     jobs: list[Job] = []
@@ -57,7 +60,7 @@ def collect(specs: list[str], limit: int | None = DEFAULT_LIMIT) -> list[Job]:
                 job = make_job(
                     str(data.get("name") or path.stem), data, str(path), path.resolve().parent
                 )
-                job.loaded()  # validate up front
+                check_files(job.loaded())  # validate up front: schema, robot and mesh
                 new = [job]
             for j in new:
                 if (j.name, j.digest) not in seen:

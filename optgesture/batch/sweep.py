@@ -16,8 +16,9 @@ A sweep file has a single top-level ``sweep`` block::
 Each problem is the base spec with one value per axis set at the axis' key, named
 ``<name>.<axis>-<label>...`` (``ball.robot-pr2.duration-4.object-box``): names are stable
 (the same sweep gives the same names in the same order) and readable in a file browser.
-Every expanded spec is validated before anything runs, so a bad value is reported with the
-sweep file and the key, not half-way through a batch.
+Every expanded spec is validated before anything runs (its schema, and that its robot and mesh
+exist), so a bad value is reported with the sweep file and the key, not half-way through a
+batch.
 """
 
 from __future__ import annotations
@@ -192,6 +193,8 @@ def expand_sweep(path: Path, data: dict[str, Any], limit: int | None = None) -> 
             raise SweepError(
                 source, "sweep.grid", f"expands to {total} problems, more than {where} = {lim}"
             )
+    from optgesture.prepare import check_files  # the pipeline's stages: imported when needed
+
     prefix = str(block.get("name") or base.get("name") or Path(base_source).stem)
     shorts = _short_names(keys)
     jobs = []
@@ -207,7 +210,7 @@ def expand_sweep(path: Path, data: dict[str, Any], limit: int | None = None) -> 
         name = ".".join(parts)
         spec["name"] = name
         job = make_job(name, spec, f"{source} [{name}]", base_dir)
-        job.loaded()  # validate now: SpecError names this problem and the key
+        check_files(job.loaded())  # validate now: SpecError names this problem and the key
         jobs.append(job)
     return jobs
 
