@@ -116,3 +116,53 @@ def test_cli_exit_codes(plain, tmp_path):
     res = _invoke(wrong)
     line = ANSI.sub("", res.stderr).strip()
     assert res.exit_code == 2 and "end_effectors[0].frame: unknown frame 'l_palm'" in line
+
+
+TIAGO = DATA / "robots" / "tiago.yaml"
+
+
+@pytest.fixture(scope="module")
+def tiago():
+    return check_robot(TIAGO, samples=20000)
+
+
+def test_a_rest_posture_closer_than_the_margin_is_a_problem(tiago, tmp_path):
+    (rest,) = [p for p in tiago.problems if p.startswith("rest:")]
+    assert "hand_safety_box and base_link are 1.9 mm apart" in rest
+    assert "under collision.margin = 10 mm" in rest
+    data = yaml.safe_load(TIAGO.read_text())
+    data["rest"]["arm_2_joint"] = 0.0  # the arm raised: 18.6 mm from the torso
+    clear = tmp_path / "tiago_clear.yaml"
+    clear.write_text(yaml.safe_dump(data))
+    res = check_robot(clear, samples=20000)
+    assert not [p for p in res.problems if p.startswith("rest:")], res.problems
+
+
+def test_a_one_armed_robot_gestures_on_its_arm_side(tiago):
+    robot, gs = tiago.robot, tiago.proposed
+    assert robot.n_effectors == 1 and gs is not None and gs.size > 0.2
+    hand = robot.effector_positions(robot.rest[None])[0, 0]
+    point, normal, _ = _sides(robot)
+    # on the plane through the hand at rest, to the voxel grid's rounding (1/40 of the extent)
+    assert abs((gs.centre - hand) @ normal) < 0.5 * 1.6 / 40
+    assert gs.centre[1] < -0.2  # the right arm's side, not the sagittal plane
+    # independent of the sampled grid: IK reaches points of the proposed ball
+    rng = np.random.default_rng(1)
+    pts = gs.centre + 0.5 * gs.size * _UNITS[rng.choice(len(_UNITS), 12, replace=False)]
+    ik = solve_ik(robot, pts[:, None, :], None, max_iterations=200)
+    assert ik.position_error.max() < 0.005, ik.position_error.max()
+    assert tiago.configured_reached
+
+
+def test_a_one_armed_robot_is_told_of_its_hand(plain, tmp_path):
+    data = yaml.safe_load(TIAGO.read_text())
+    data["gesture_space"] = {"centre": [0.6, -0.2, 0.9], "size": 0.3}  # above the shoulder
+    high = tmp_path / "tiago_high.yaml"
+    high.write_text(yaml.safe_dump(data))
+    res = _invoke(high, "--samples", "20000")
+    assert res.exit_code == 1
+    text = " ".join(res.stdout.split())
+    assert "is not reached by the hand with a 20 mm margin" in text
+    assert "the largest ball the hand traces with 20 mm to spare" in text
+    assert "both hands" not in text
+    assert re.search(r"never: (\S+, ){11}\S+ and \d+ more \(-v lists them\)", text), text

@@ -16,6 +16,9 @@ robot_app = typer.Typer(help="Robot configs: check one against its URDF.", no_ar
 app.add_typer(robot_app, name="robot")
 
 
+SHOWN_PAIRS = 12  # excluded pairs listed per reason without -v
+
+
 def _v(x) -> str:  # noqa: ANN001 - an array
     return "[" + ", ".join(f"{float(c):.3f}" for c in x) + "]"
 
@@ -36,7 +39,7 @@ def check(
     Exit 0 when the config is ready to gesture, 1 when the check found problems (listed), 2
     when the config does not load.
     """
-    from optgesture.robot.check import check_robot
+    from optgesture.robot.check import check_robot, hands
 
     _setup_logging(verbose)
     try:
@@ -63,7 +66,8 @@ def check(
         table.add_row(
             "proposed",
             f"centre {_v(res.proposed.centre)}, size {res.proposed.size:.3f} m "
-            f"(the largest ball both hands trace with {1e3 * margin:.0f} mm to spare)",
+            f"(the largest ball {hands(r)} trace{'s' * (r.n_effectors == 1)} with "
+            f"{1e3 * margin:.0f} mm to spare)",
         )
     _cli.out.print(table)
     groups: dict[str, list[str]] = {}
@@ -72,7 +76,12 @@ def check(
     counts = ", ".join(f"{k} {len(v)}" for k, v in groups.items())
     _cli.out.print(f"excluded collision pairs: {len(res.excluded)} ({counts})", highlight=False)
     for reason, pairs in groups.items():
-        _cli.out.print(f"  {reason}: {escape(', '.join(pairs))}", highlight=False, soft_wrap=True)
+        shown = pairs if verbose or len(pairs) <= SHOWN_PAIRS else pairs[:SHOWN_PAIRS]
+        left = len(pairs) - len(shown)
+        more = f" and {left} more (-v lists them)" if left else ""
+        _cli.out.print(
+            f"  {reason}: {escape(', '.join(shown))}{more}", highlight=False, soft_wrap=True
+        )
     for note in res.notes:
         _cli.out.print(f"note: {escape(note)}", highlight=False)
     for problem in res.problems:

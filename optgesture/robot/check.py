@@ -5,7 +5,8 @@ a chain; errors name the file and the key), the arm joints' limits (position lim
 velocity limits that are not URDF placeholders), the collision geometry (meshes found, or the
 config's proxies), the excluded collision pairs with their reasons, each arm's sampled
 workspace, and a proposed gesture space where both hands reach with a margin, against the
-configured one.
+configured one. The rest posture, where every gesture starts and ends, must keep the collision
+margin.
 """
 
 from __future__ import annotations
@@ -90,6 +91,7 @@ def _limits(robot: Robot, check: RobotCheck) -> None:
 
 
 def _collisions(robot: Robot, check: RobotCheck) -> None:
+    from optgesture.collision.check import check_trajectory
     from optgesture.collision.model import collision_model
 
     model = collision_model(robot)
@@ -100,6 +102,21 @@ def _collisions(robot: Robot, check: RobotCheck) -> None:
         check.notes.append("collisions use the config's capsule proxies (no meshes found)")
     elif check.geometry == "visual":
         check.notes.append("the URDF has no collision geometry: the visual meshes are used")
+    # every gesture starts and ends at rest: there, the arms must keep the margin
+    level = "hull" if check.geometry == "proxies" else "mesh"
+    rest = check_trajectory(robot, [0.0], [robot.rest], level=level, model=model)
+    closest = min(rest.minima.values(), key=lambda m: m.distance, default=None)
+    if closest is not None and closest.distance < model.margin:
+        how = (
+            f"{-1e3 * closest.distance:.1f} mm into each other"
+            if closest.distance < 0
+            else f"{1e3 * closest.distance:.1f} mm apart"
+        )
+        check.problems.append(
+            f"rest: at the rest posture {closest.pair[0]} and {closest.pair[1]} are {how}, "
+            f"under collision.margin = {1e3 * model.margin:g} mm (gestures start and end "
+            "there); move the rest posture clear"
+        )
 
 
 def check_robot(path: str | Path, samples: int = 100000, margin: float = 0.02) -> RobotCheck:
@@ -124,14 +141,20 @@ def check_robot(path: str | Path, samples: int = 100000, margin: float = 0.02) -
     check.proposed = propose_gesture_space(robot, inner)
     gs = robot.config.gesture_space
     check.configured_reached = traces(robot, inner, np.asarray(gs.centre), gs.size / 2)
+    who = hands(robot)
     if check.proposed is None:
         check.problems.append(
-            f"no gesture space of 4 cm or more is reached by both hands with a {margin * 1e3:.0f}"
+            f"no gesture space of 4 cm or more is reached by {who} with a {margin * 1e3:.0f}"
             " mm margin"
         )
     if not check.configured_reached:
         check.problems.append(
             f"gesture_space (centre {list(gs.centre)}, size {gs.size:g} m) is not reached by "
-            f"both hands with a {margin * 1e3:.0f} mm margin"
+            f"{who} with a {margin * 1e3:.0f} mm margin"
         )
     return check
+
+
+def hands(robot: Robot) -> str:
+    """``the hand``, ``both hands`` or ``every hand``: who must trace the gesture space."""
+    return {1: "the hand", 2: "both hands"}.get(robot.n_effectors, "every hand")

@@ -163,11 +163,17 @@ class GestureSpace:
 
 
 def _sides(robot: Robot) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The sagittal plane (point, unit normal) and each hand's side of it at rest (+-1)."""
+    """The sagittal plane (point, unit normal) and each hand's side of it at rest (+-1).
+
+    A one-armed robot gestures on its arm's side: its plane is the sagittal plane moved to
+    the hand at rest.
+    """
     sag = robot.config.sagittal
     normal = np.asarray(sag.normal, float) / np.linalg.norm(sag.normal)
     point = np.asarray(sag.point, float)
     rest = robot.effector_positions(robot.rest[None])[0]
+    if robot.n_effectors == 1:
+        point = point + ((rest[0] - point) @ normal) * normal
     return point, normal, np.sign((rest - point) @ normal)
 
 
@@ -215,7 +221,8 @@ def propose_gesture_space(
     """The largest ball both hands trace in the workspace (None: none of ``min_size`` [m]).
 
     Pass the workspace through :func:`within_margin` for a margin to spare. Centres are tried
-    on the sagittal plane over the voxels either hand reaches; the radius is found by
+    on the sagittal plane (a one-armed robot's: through its hand at rest, :func:`_sides`) over
+    the voxels either hand reaches; the radius is found by
     bisection (to 2.5 mm); ties go to the centre closest to the hands at rest.
     """
     sides = _sides(robot)
