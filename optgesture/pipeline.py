@@ -41,7 +41,7 @@ from optgesture.stopwatch import recording, stage
 from optgesture.timing import TimedPath
 from optgesture.timing.checks import stroke_interval, timing_checks
 from optgesture.timing.phases import Schedule, schedule
-from optgesture.timing.smoothness import dimensionless_jerk
+from optgesture.timing.smoothness import trajectory_jerk
 from optgesture.verify import Report, verify_collisions
 
 log = logging.getLogger(__name__)
@@ -270,7 +270,7 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
         metrics.update(
             legibility_metrics(robot, audience, timed.times, timed.positions, plan.stroke, shape)
         )
-        metrics["dimensionless_jerk"] = dimensionless_jerk(timed.times, timed.positions)
+        metrics["dimensionless_jerk"] = trajectory_jerk(timed)
     report = Report(tuple(checks), report.targets, metrics)
     log.info("%s: %s", loaded.name, report.summary())
     return Result(loaded, robot, obj, samples, goals, path, timed, report, audience, plan)

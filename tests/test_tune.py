@@ -7,7 +7,7 @@ from optgesture.errors import OptGestureError
 from optgesture.pipeline import solve
 from optgesture.spec import load_spec, spec_from_dict
 from optgesture.spec.load import read_yaml
-from optgesture.timing.smoothness import dimensionless_jerk
+from optgesture.timing.smoothness import trajectory_jerk
 from optgesture.tune import TERMS, parse_priorities, score, search_space, terms_of, tune
 from optgesture.tune.objective import FLOORS
 from tests.utils import PROBLEMS, write_yaml
@@ -85,7 +85,7 @@ def test_terms_of_a_solved_result(small):
     m = result.report.metrics
     assert terms["tracking"] == pytest.approx(m["position_error_mean_mm"])
     assert terms["legibility"] == pytest.approx(m["fidelity"])
-    jerk = dimensionless_jerk(result.timed.times, result.timed.positions)
+    jerk = trajectory_jerk(result.timed)
     assert terms["smoothness"] == pytest.approx(jerk) and jerk > 0
     assert terms["duration"] == 0.0
 

@@ -2,7 +2,16 @@
 
 from __future__ import annotations
 
+import math
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    from optgesture.timing.retime import TimedPath
+
+#: [Hz] rate at which :func:`trajectory_jerk` samples a trajectory, whatever its output rate.
+JERK_RATE = 100.0
 
 
 def dimensionless_jerk(times: np.ndarray, positions: np.ndarray) -> float:
@@ -35,3 +44,18 @@ def dimensionless_jerk(times: np.ndarray, positions: np.ndarray) -> float:
     duration = float(t[-1] - t[0])
     integral = float(np.sum(np.sum(jerk**2, axis=1)) * dt)
     return duration**3 / v_peak**2 * integral
+
+
+def trajectory_jerk(timed: TimedPath, rate: float = JERK_RATE) -> float:
+    """:func:`dimensionless_jerk` of a retimed trajectory, sampled at ``rate`` [Hz].
+
+    TOPP-RA's trajectories hold the path acceleration constant between grid points, so the
+    joint accelerations jump there and the jerk is a train of impulses: on samples ``h``
+    apart, each jump adds about ``jump^2 / h`` to the integral. The measure therefore grows
+    with the sampling rate (on the reference: 0.95e6, 1.6e6 and 2.9e6 at 100, 200 and 400 Hz).
+    Sampling the continuous trajectory at one fixed rate makes the figure the same whatever
+    ``timing.rate`` the output has, so problems compare.
+    """
+    n = max(4, math.ceil(timed.duration * rate - 1e-9) + 1)
+    times = np.linspace(0.0, timed.duration, n)
+    return dimensionless_jerk(times, timed.evaluate(times))

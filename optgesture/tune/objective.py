@@ -6,7 +6,7 @@ Four terms, each a figure of the verified trajectory (smaller is better):
 - ``legibility``: the viewers' image-plane fidelity (symmetric Chamfer distance over the
   projected size [-], :mod:`optgesture.legibility.fidelity`);
 - ``smoothness``: the dimensionless squared jerk of the trajectory [-]
-  (:func:`optgesture.timing.smoothness.dimensionless_jerk`);
+  (:func:`optgesture.timing.smoothness.trajectory_jerk`);
 - ``duration``: how far the stroke misses its requested duration, or overruns its budget,
   as a fraction of it [-] (0 when it fits).
 
