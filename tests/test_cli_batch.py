@@ -142,4 +142,7 @@ def test_tune_writes_a_snippet_and_a_plot(tmp_path):
     ],
 )
 def test_tune_bad_input(args, mentions):
-    assert_bad_input(invoke("tune", PROBLEMS / "pr2_ball.yaml", *args), *mentions)
+    result = invoke("tune", PROBLEMS / "pr2_ball.yaml", *args)
+    assert_bad_input(result, *mentions)
+    # the error alone: no progress bar is shown before the input is checked
+    assert len(ANSI.sub("", result.stderr).strip().splitlines()) == 1, result.stderr

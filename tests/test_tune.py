@@ -90,6 +90,10 @@ def test_terms_of_a_solved_result(small):
     assert terms["duration"] == 0.0
 
 
+def _record(calls: list):
+    return lambda done, best: calls.append((done, best))
+
+
 def test_study_resumes_and_writes_weights_that_reproduce_its_best(small, tmp_path):
     storage = f"sqlite:///{tmp_path / 'tune.db'}"
     first = tune(small, 3, storage, seed=1, overrides=["legibility=off"])
@@ -101,8 +105,10 @@ def test_study_resumes_and_writes_weights_that_reproduce_its_best(small, tmp_pat
     assert trial0.value == pytest.approx(1.0)
     assert first.reference == pytest.approx(trial0.user_attrs["terms"])
     before = [t.params for t in first.study.trials]
-    again = tune(small, 5, storage, seed=1, overrides=["legibility=off"])
+    started = []
+    again = tune(small, 5, storage, seed=1, overrides=["legibility=off"], on_start=_record(started))
     assert again.trials == 5  # two more, not five
+    assert started == [(3, pytest.approx(first.best_value))]  # what the study held
     assert [t.params for t in again.study.trials[:3]] == before
     assert again.best_value <= first.best_value
     # the snippet, pasted into the spec, gives the best trial's terms
@@ -127,5 +133,7 @@ def test_unverified_trials_are_pruned(small, tmp_path):
 
 
 def test_unopenable_storage(small, tmp_path):
+    started = []
     with pytest.raises(OptGestureError, match="cannot open the Optuna storage"):
-        tune(small, 1, f"sqlite:///{tmp_path / 'no' / 'such' / 'x.db'}")
+        tune(small, 1, f"sqlite:///{tmp_path / 'no' / 'such' / 'x.db'}", on_start=_record(started))
+    assert started == []  # bad input: no trial was about to start

@@ -54,25 +54,35 @@ def tune(
         prios = parse_priorities(priority)
         if not target.parent.is_dir():
             raise OptGestureError(f"{target}: its folder does not exist")
-        with Progress(
+        progress = Progress(
             TextColumn("[bold]tuning"),
             BarColumn(),
             MofNCompleteColumn(),
             TextColumn("best {task.fields[best]}"),
             TimeRemainingColumn(),
             console=_cli.err,
-        ) as progress:
-            task = progress.add_task("tune", total=trials, best="-")
+        )
+        task = progress.add_task("tune", total=trials, best="-")
+        best = [float("inf")]
 
-            best = [float("inf")]
+        def on_start(done: int, so_far: float | None) -> None:  # the input is checked
+            if so_far is not None:
+                best[0] = so_far
+            shown = f"{best[0]:.4f}" if best[0] < float("inf") else "-"
+            progress.update(task, completed=done, best=shown)
+            progress.start()
 
-            def on_trial(trial) -> None:  # noqa: ANN001 - optuna's FrozenTrial
-                if trial.value is not None:
-                    best[0] = min(best[0], trial.value)
-                shown = f"{best[0]:.4f}" if best[0] < float("inf") else "-"
-                progress.update(task, completed=trial.number + 1, best=shown)
+        def on_trial(trial) -> None:  # noqa: ANN001 - optuna's FrozenTrial
+            if trial.value is not None:
+                best[0] = min(best[0], trial.value)
+            shown = f"{best[0]:.4f}" if best[0] < float("inf") else "-"
+            progress.update(task, completed=trial.number + 1, best=shown)
 
-            result = run_tune(spec, trials, storage, study, prios, param, seed, on_trial)
+        try:
+            result = run_tune(spec, trials, storage, study, prios, param, seed, on_trial, on_start)
+        finally:
+            if progress.live.is_started:
+                progress.stop()
     except OptGestureError as exc:
         raise _bad_input(exc) from None
     table = Table(title=f"study {result.study_name}", show_header=True)

@@ -175,6 +175,7 @@ def tune(
     overrides: list[str] | None = None,
     seed: int = 0,
     on_trial: Callable[[Any], None] | None = None,
+    on_start: Callable[[int, float | None], None] | None = None,
 ) -> TuneResult:
     """Tune a spec's cost weights until the study holds ``trials`` finished trials.
 
@@ -187,6 +188,9 @@ def tune(
         overrides: search-space overrides (:func:`search_space`).
         seed: the sampler's seed.
         on_trial: called after each trial (progress).
+        on_start: called once the spec, the ranges and the storage are checked, before the
+            first trial, with the number of finished trials the study already holds and its
+            best objective so far (None without a complete trial).
 
     Raises:
         SpecError: the spec is invalid.
@@ -230,6 +234,9 @@ def tune(
         return score(terms, ref, prios)
 
     done = sum(t.state in finished for t in study.trials)
+    if on_start is not None:
+        values = [t.value for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
+        on_start(done, min(values) if values else None)
     if trials > done:
         callbacks = [optuna.study.MaxTrialsCallback(trials, states=finished)]
         if on_trial is not None:
