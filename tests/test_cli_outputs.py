@@ -115,3 +115,31 @@ def test_retiming_failure_is_a_failed_solve(monkeypatch, tmp_path):
     assert res.exit_code == 1, res.output
     assert "TOPP-RA found no parametrization" in res.stderr
     assert not list((tmp_path / "out").glob("*.json"))
+
+
+def test_an_unverified_trajectory_is_not_exported_for_a_robot(traj, tmp_path):
+    from optgesture.io.trajectory import read_trajectory
+
+    doc = json.loads(traj.read_text())
+    doc["verified"] = False
+    for check in doc["verification"]["checks"]:
+        if check["name"] == "collisions":
+            check["passed"] = False
+    bad = tmp_path / "trajectory.unverified.json"
+    bad.write_text(json.dumps(doc))
+    read_trajectory(bad)  # a valid document: only unverified
+    out = tmp_path / "out"
+    out.mkdir()
+    res = runner.invoke(app, ["export", str(bad), "--format", "ros", "-o", str(out / "t.yaml")])
+    assert res.exit_code == 1, res.output
+    lines = [ln for ln in res.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("refused: "), res.stderr
+    assert "did not pass its verification (failed: collisions)" in lines[0]
+    assert "--allow-unverified" in lines[0]
+    assert not list(out.iterdir())
+    res = runner.invoke(
+        app,
+        ["export", str(bad), "--format", "ros", "-o", str(out / "t.yaml"), "--allow-unverified"],
+    )
+    assert res.exit_code == 0, res.output
+    assert (out / "t.yaml").is_file() and (out / "t_goal.yaml").is_file()

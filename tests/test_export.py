@@ -72,6 +72,7 @@ def _tiny_doc(times, nv=2):
     return {
         "format": "optgesture.trajectory",
         "version": 1,
+        "verified": True,
         "joint_names": [f"j{j}" for j in range(nv)],
         "robot": {"name": "tiny", "base_frame": "base"},
         "times": t,
@@ -479,3 +480,29 @@ def test_document_not_modified(doc, tmp_path):
         _written(doc, fmt, tmp_path)
     for k in ("times", *ARRAYS):
         np.testing.assert_array_equal(doc[k], before[k])
+
+
+@pytest.mark.parametrize("fmt", ["ros", "csv", "bml"])
+def test_an_unverified_trajectory_is_refused_unless_allowed(fmt, tmp_path):
+    from optgesture.errors import VerificationError
+
+    doc = dict(_tiny_doc(np.linspace(0, 1, 11)))
+    doc["verified"] = False
+    doc["verification"] = {
+        "passed": False,
+        "checks": [
+            {"name": "finite", "passed": True},
+            {"name": "collisions", "passed": False},
+            {"name": "stroke_duration", "passed": False},
+        ],
+    }
+    target = tmp_path / f"gesture.{fmt}"
+    with pytest.raises(VerificationError, match=r"\(failed: collisions, stroke_duration\)") as info:
+        export(doc, fmt, target)
+    assert info.value.report == ["collisions", "stroke_duration"]
+    assert list(tmp_path.iterdir()) == []  # nothing written, not even a goal
+    if fmt != "bml":  # (the tiny document has no targets to place BML's sync points at)
+        assert export(doc, fmt, target, allow_unverified=True) == target
+    del doc["verified"]  # a document that does not say: not verified either
+    with pytest.raises(VerificationError):
+        export(doc, fmt, tmp_path / "again")

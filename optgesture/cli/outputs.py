@@ -9,8 +9,18 @@ from typing import Annotated
 import typer
 from rich.markup import escape
 
-from optgesture.cli import Plots, Verbose, _bad_input, _output_dir, _setup_logging, app, err, out
-from optgesture.errors import OptGestureError
+from optgesture.cli import (
+    EXIT_FAILED,
+    Plots,
+    Verbose,
+    _bad_input,
+    _output_dir,
+    _setup_logging,
+    app,
+    err,
+    out,
+)
+from optgesture.errors import OptGestureError, VerificationError
 
 
 def _read(path: Path) -> dict:
@@ -74,8 +84,18 @@ def export(
     rate: Annotated[
         float | None, typer.Option("--rate", help="Resample to this rate [Hz] (ros, csv).")
     ] = None,
+    allow_unverified: Annotated[
+        bool,
+        typer.Option(
+            "--allow-unverified",
+            help="Export a trajectory that failed verification (to inspect; never for a robot).",
+        ),
+    ] = False,
 ) -> None:
-    """Export a trajectory for a robot or an animation tool (ROS YAML, CSV, BML)."""
+    """Export a trajectory for a robot or an animation tool (ROS YAML, CSV, BML).
+
+    A trajectory that failed its verification is refused (exit 1) unless --allow-unverified.
+    """
     from optgesture.io.export import EXPORT_FORMATS, export, goal_path
 
     if format_ not in EXPORT_FORMATS:
@@ -87,7 +107,28 @@ def export(
     target = output or trajectory.with_name(trajectory.stem + suffix)
     _output_dir(target.parent)
     try:
-        written = [export(doc, format_, target, rate=rate, trajectory=trajectory.resolve())]
+        written = [
+            export(
+                doc,
+                format_,
+                target,
+                rate=rate,
+                trajectory=trajectory.resolve(),
+                allow_unverified=allow_unverified,
+            )
+        ]
+    except VerificationError as exc:
+        failed = f" (failed: {', '.join(exc.report)})" if exc.report else ""
+        err.print(
+            "[bold red]refused:[/] "
+            + escape(
+                f"{trajectory}: the trajectory did not pass its verification{failed}; "
+                "--allow-unverified exports it for inspection, never for a robot"
+            ),
+            highlight=False,
+            soft_wrap=True,
+        )
+        raise typer.Exit(EXIT_FAILED) from None
     except OSError as exc:
         raise _bad_input(f"{target}: cannot write ({exc.strerror})") from None
     except (OptGestureError, ValueError) as exc:

@@ -23,7 +23,7 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from optgesture.errors import UnknownNameError
+from optgesture.errors import UnknownNameError, VerificationError
 from optgesture.io.bml import read_bml, sync_points, write_bml
 from optgesture.io.csv_table import read_csv, write_csv
 from optgesture.io.ros import goal_path, read_ros, write_ros
@@ -52,6 +52,7 @@ def export(
     rate: float | None = None,
     joints: Sequence[str] | None = None,
     trajectory: str | Path | None = None,
+    allow_unverified: bool = False,
 ) -> Path:
     """Write a trajectory document in another format, atomically.
 
@@ -68,6 +69,8 @@ def export(
             ``"bml"``.
         trajectory: ``"bml"``: the trajectory file the gesture refers to
             (``optgesture:trajectory``); None leaves the reference out. Ignored otherwise.
+        allow_unverified: export a trajectory that failed its verification (to inspect it;
+            never to run it on a robot); by default it is refused.
 
     Returns:
         ``path``.
@@ -77,10 +80,22 @@ def export(
             joint of the trajectory.
         TrajectoryFormatError: ``doc`` is not a valid trajectory document.
         ValueError: ``rate`` is not a finite positive number.
+        VerificationError: the trajectory failed its verification (``verified`` is not true)
+            and ``allow_unverified`` is False; nothing is written. Its ``report`` lists
+            the failed checks' names.
 
     """
     if fmt not in EXPORT_FORMATS:
         raise UnknownNameError("export format", fmt, "valid formats are", EXPORT_FORMATS, verb="")
+    if isinstance(doc, Mapping) and doc.get("verified") is not True and not allow_unverified:
+        checks = (doc.get("verification") or {}).get("checks") or []
+        failed = [c.get("name", "?") for c in checks if not c.get("passed", False)]
+        why = f" (failed: {', '.join(failed)})" if failed else ""
+        raise VerificationError(
+            f"the trajectory did not pass its verification{why}: not exported "
+            "(allow_unverified=True exports it for inspection, never for a robot)",
+            failed,
+        )
     path = Path(path)
     if fmt == "bml":
         if rate is not None or joints is not None:
