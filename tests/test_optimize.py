@@ -153,3 +153,44 @@ def test_ik_reaches_positions(pr2):
         for e, T in enumerate(pr2.frame_poses(ik.angles[m])):
             assert np.linalg.norm(T.translation - goals.positions[m, e]) < 1e-5
     assert np.all(ik.angles >= pr2.lower) and np.all(ik.angles <= pr2.upper)
+
+
+_COMPILE_ONE = """
+import sys, time
+import casadi as ca
+from optgesture.optimize.compiled import compiled_solver
+time.sleep(float(sys.argv[1]))
+x, p = ca.SX.sym("x", 3), ca.SX.sym("p", 3)
+solver, cached = compiled_solver(
+    "t", x, p, ca.sumsqr(x - p), ca.vertcat(x[0] + x[1]), {"print_level": 0, "sb": "yes"}
+)
+sol = solver(x0=[0, 0, 0], p=[1, 2, 3], lbg=-10, ubg=10)
+print("cached" if cached else "compiled", [round(float(v), 6) for v in sol["x"].full().ravel()])
+"""
+
+
+def test_two_processes_compile_a_structure_once(tmp_path):
+    """A pool's workers that meet a new structure at once: one compiles, the other waits."""
+    import subprocess
+    import sys
+
+    from tests.utils import ROOT
+
+    env = {**__import__("os").environ, "OPTGESTURE_CACHE_DIR": str(tmp_path)}
+    env["PYTHONPATH"] = str(ROOT)
+    procs = [
+        subprocess.Popen(
+            [sys.executable, "-c", _COMPILE_ONE, delay],
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        for delay in ("0", "0.05")
+    ]
+    outs = [p.communicate(timeout=120) for p in procs]
+    assert all(p.returncode == 0 for p in procs), [e for _, e in outs]
+    said = sorted(o.split()[0] for o, _ in outs)
+    assert said == ["cached", "compiled"], outs
+    assert all("[1.0, 2.0, 3.0]" in o for o, _ in outs)
+    assert len(list(tmp_path.glob("og_*.so"))) == 1

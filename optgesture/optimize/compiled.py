@@ -17,6 +17,8 @@ import os
 import shutil
 import subprocess
 import tempfile
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import casadi as ca
@@ -68,18 +70,10 @@ def compiled_solver(
     cached = lib.is_file()
     if not cached:
         folder.mkdir(parents=True, exist_ok=True)
-        with tempfile.TemporaryDirectory(dir=folder) as tmp:
-            cg = ca.CodeGenerator(f"og_{key}.c")
-            for fn in funs:
-                cg.add(fn)
-            cg.generate(tmp + os.sep)
-            out = Path(tmp) / lib.name
-            cmd = [_compiler(), *FLAGS, str(Path(tmp) / f"og_{key}.c"), "-o", str(out)]
-            log.info("compiling NLP %s (once per structure) ...", key)
-            run = subprocess.run(cmd, capture_output=True, text=True, check=False)
-            if run.returncode != 0:
-                raise OptGestureError(f"compiling the NLP failed: {run.stderr.strip()[:300]}")
-            os.replace(out, lib)  # atomic: a concurrent process sees all or nothing
+        with _compile_lock(folder / f"og_{key}.lock"):
+            cached = lib.is_file()  # another process compiled it while this one waited
+            if not cached:
+                _compile(funs, key, folder, lib)
     ext = [ca.external(n, str(lib)) for n in NAMES]
     opts = {
         "print_time": False,
@@ -91,3 +85,40 @@ def compiled_solver(
         "ipopt": ipopt,
     }
     return ca.nlpsol(name, "ipopt", ext[0], opts), cached
+
+
+def _compile(funs: list[ca.Function], key: str, folder: Path, lib: Path) -> None:
+    """Generate the C code of ``funs``, compile it, and move the library to ``lib``."""
+    with tempfile.TemporaryDirectory(dir=folder) as tmp:
+        cg = ca.CodeGenerator(f"og_{key}.c")
+        for fn in funs:
+            cg.add(fn)
+        cg.generate(tmp + os.sep)
+        out = Path(tmp) / lib.name
+        cmd = [_compiler(), *FLAGS, str(Path(tmp) / f"og_{key}.c"), "-o", str(out)]
+        log.info("compiling NLP %s (once per structure) ...", key)
+        run = subprocess.run(cmd, capture_output=True, text=True, check=False)
+        if run.returncode != 0:
+            raise OptGestureError(f"compiling the NLP failed: {run.stderr.strip()[:300]}")
+        os.replace(out, lib)  # atomic: a concurrent process sees all or nothing
+
+
+@contextmanager
+def _compile_lock(path: Path) -> Iterator[None]:
+    """Hold an exclusive lock on ``path`` while the block runs.
+
+    One process compiles a structure; the others wait for its library instead of compiling it
+    too (a pool's workers meet the same structure at once). Without ``fcntl`` (Windows) there
+    is no lock: each process compiles, and the library is still replaced atomically.
+    """
+    try:
+        import fcntl
+    except ImportError:
+        yield
+        return
+    with open(path, "a") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
