@@ -108,7 +108,7 @@ def with_steps(exc: Exception, steps: list[dict[str, Any]]) -> Exception:
     for rec in steps:
         first.setdefault(rec["key"], rec["from"])
         last[rec["key"]] = rec["to"]
-    changes = ", ".join(f"{k} {_short(first[k])} -> {_short(last[k])}" for k in first)
+    changes = ", ".join(f"{k} {short_value(first[k])} -> {short_value(last[k])}" for k in first)
     note = f"after {len(steps)} degradation step{'s' * (len(steps) > 1)} ({changes})"
     if isinstance(exc, UnreachableTargetsError):
         return UnreachableTargetsError(exc.source, exc.key, f"{exc.reason}, {note}", exc.targets)
@@ -117,5 +117,6 @@ def with_steps(exc: Exception, steps: list[dict[str, Any]]) -> Exception:
     return exc
 
 
-def _short(value: Any) -> str:
+def short_value(value: Any) -> str:
+    """A degradation step's value for people: floats to 4 significant digits."""
     return f"{value:.4g}" if isinstance(value, float) else str(value)

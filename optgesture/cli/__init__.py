@@ -121,6 +121,8 @@ def solve(
 
 
 def _print_result(result) -> None:  # noqa: ANN001 - Result, imported lazily
+    from optgesture.degrade import short_value
+
     st, tm, m = result.path.stats, result.timed, result.report.metrics
     table = Table(title=f"{result.loaded.name} ({result.robot.name})", show_header=False)
     attempts = st.get("attempts", [])
@@ -153,7 +155,10 @@ def _print_result(result) -> None:  # noqa: ANN001 - Result, imported lazily
     for step in getattr(result, "degradation", []):
         table.add_row(
             "[yellow]degraded[/]",
-            f"{step['step']}: {step['key']} {step['from']} -> {step['to']} ({step['why']})",
+            escape(
+                f"{step['step']}: {step['key']} {short_value(step['from'])} -> "
+                f"{short_value(step['to'])} ({step['why']})"
+            ),
         )
     table.add_row(
         "position error",
