@@ -124,6 +124,8 @@ def test_inline_spec(tmp_path):
          "only the 'sweep' block"),
         ("sweep: {base: base.yaml, grid: {name.sub: [1]}}", "sweep.grid.name.sub",
          "'name' is not a mapping in the base spec"),
+        ("sweep: {base: base.yaml, name: '{robot}-{n}', grid: {sampling.n: [8]}}", "sweep.name",
+         "is a prefix, not a template"),
     ],
 )  # fmt: skip
 def test_bad_sweeps(tmp_path, body, key, reason):

@@ -196,6 +196,13 @@ def expand_sweep(path: Path, data: dict[str, Any], limit: int | None = None) -> 
     from optgesture.prepare import check_files  # the pipeline's stages: imported when needed
 
     prefix = str(block.get("name") or base.get("name") or Path(base_source).stem)
+    if "{" in str(block.get("name") or ""):
+        raise SweepError(
+            source,
+            "sweep.name",
+            f"is a prefix, not a template ({prefix!r}): problems are named "
+            "<name>.<axis>-<value>..., e.g. ball.robot-pr2.duration-4",
+        )
     shorts = _short_names(keys)
     jobs = []
     for combo in itertools.product(*axes):
