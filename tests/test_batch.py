@@ -358,3 +358,17 @@ def test_sigterm_stops_a_pool_batch_like_ctrl_c_and_it_resumes(tmp_path):
     assert again.returncode == 0, again.stderr
     assert f"{len(finished)} problems finished earlier: skipped" in again.stderr
     assert {r["status"] for r in read_index(out / "index.csv")} == {"verified"}
+
+
+def test_an_interrupted_pool_does_not_wait_for_its_running_problems():
+    """Ctrl-C while the batch writes an outcome: leaving the backend's block ends the workers
+    at once, not after the problems they are solving (here: 60 s of sleep)."""
+    t0 = time.perf_counter()
+    with pytest.raises(KeyboardInterrupt), LocalPool(2) as pool:
+        runs = pool.run([0.0, 60.0, 60.0], time.sleep)
+        next(runs)  # the quick one
+        workers = list(pool._pool._processes.values())
+        raise KeyboardInterrupt
+    assert time.perf_counter() - t0 < 30
+    assert not any(w.is_alive() for w in workers)
+    assert pool._pool is None

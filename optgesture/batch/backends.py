@@ -81,11 +81,18 @@ class Backend(ABC):
     def close(self) -> None:  # noqa: B027 - optional hook
         """Release the workers."""
 
+    def abort(self) -> None:
+        """Release the workers without waiting for the jobs they run (default: :meth:`close`)."""
+        self.close()
+
     def __enter__(self) -> Backend:
         return self
 
-    def __exit__(self, *exc: object) -> None:
-        self.close()
+    def __exit__(self, exc_type: object, *exc: object) -> None:
+        if exc_type is None:
+            self.close()
+        else:  # interrupted, or failed: the problems in flight are not awaited
+            self.abort()
 
 
 class InProcess(Backend):
@@ -151,7 +158,7 @@ class LocalPool(Backend):
             done = True
         finally:
             if not done:  # abandoned (interrupted): the problems in flight are not awaited
-                self._stop()
+                self.abort()
 
     def _alone(self, job: Job, fn: Task) -> Outcome:
         """Run a suspect by itself: if the pool breaks now, this job broke it."""
@@ -200,7 +207,7 @@ class LocalPool(Backend):
             self._pool.shutdown(wait=True, cancel_futures=True)
             self._pool = None
 
-    def _stop(self) -> None:
+    def abort(self) -> None:
         """End the workers now, their running jobs with them (nothing of theirs is written)."""
         if self._pool is None:
             return
