@@ -8,8 +8,10 @@ spec's content are re-raised as :class:`SpecError` naming the file and the YAML 
 from __future__ import annotations
 
 import logging
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -36,7 +38,7 @@ from optgesture.prepare import (
 from optgesture.retries import solve_with_retries
 from optgesture.robot.model import Robot
 from optgesture.shapes import Samples
-from optgesture.spec import LoadedSpec, load_spec
+from optgesture.spec import LoadedSpec, load_spec, spec_from_dict
 from optgesture.stopwatch import recording, stage
 from optgesture.timing import TimedPath
 from optgesture.timing.checks import stroke_interval, timing_checks
@@ -108,11 +110,14 @@ class Result:
         return self.timed.knot_times[self.path.knot_of_tuple]
 
 
-def solve(spec: LoadedSpec | str | Path, initial: np.ndarray | None = None) -> Result:
+def solve(
+    spec: LoadedSpec | str | Path | Mapping[str, Any], initial: np.ndarray | None = None
+) -> Result:
     """Solve a gesture problem: optimize, retime and verify.
 
     Args:
-        spec: a loaded spec or the path of a spec file.
+        spec: a loaded spec, the path of a spec file, or a spec as a mapping (as parsed from
+            YAML; its relative paths start from the current folder, errors name ``<spec>``).
         initial: (K, nv) joint angles at the knots to start the optimization from, overriding
             ``optimization.warm_start`` [rad] (a batch passes a similar problem's solution,
             :mod:`optgesture.batch.warm`); ignored where the knots' shape differs (after a
@@ -138,10 +143,20 @@ def solve(spec: LoadedSpec | str | Path, initial: np.ndarray | None = None) -> R
     return result
 
 
-def _solve(spec: LoadedSpec | str | Path, initial: np.ndarray | None) -> Result:
+def _solve(spec: LoadedSpec | str | Path | Mapping[str, Any], initial: np.ndarray | None) -> Result:
     """:func:`solve` (see there), in a recording of its stages' times."""
     with stage("prepare"):
-        loaded = spec if isinstance(spec, LoadedSpec) else load_spec(spec)
+        if isinstance(spec, LoadedSpec):
+            loaded = spec
+        elif isinstance(spec, Mapping):
+            loaded = spec_from_dict(dict(spec))
+        elif isinstance(spec, str | Path):
+            loaded = load_spec(spec)
+        else:
+            raise TypeError(
+                f"spec must be a LoadedSpec, a spec file's path or a mapping, not "
+                f"{type(spec).__name__}"
+            )
     original, steps = loaded, []
     discarded = {"iterations": 0, "solve_time": 0.0}  # the Ipopt work of degraded attempts
     while True:

@@ -96,3 +96,17 @@ def test_separation_attempts_are_recorded(box):
     assert box.path.stats["total_iterations"] == sum(a["iterations"] for a in attempts)
     # the last attempt is the one that produced the trajectory
     assert attempts[-1]["iterations"] == box.path.stats["iterations"]
+
+
+def test_solve_takes_a_mapping_too():
+    data = {"robot": "pr2", "object": {"primitive": "sphere", "size": 0.3}, "sampling": {"n": 8}}
+    r = optgesture.solve(data)
+    assert r.loaded.source == "<spec>" and r.verified, r.report.summary()
+    from optgesture.spec import spec_from_dict
+
+    same = optgesture.solve(spec_from_dict(data))
+    assert np.array_equal(r.timed.positions, same.timed.positions)
+    with pytest.raises(optgesture.SpecError, match=r"^<spec>: object.size: "):
+        optgesture.solve({**data, "object": {"primitive": "sphere", "size": -1}})
+    with pytest.raises(TypeError, match="a spec file's path or a mapping, not int"):
+        optgesture.solve(42)
