@@ -72,6 +72,27 @@ def test_validate_reference_problem():
     assert result.stderr == ""
 
 
+def test_validate_a_sweep_checks_every_problem(tmp_path):
+    result = invoke("validate", PROBLEMS / "sweeps" / "pr2_ball_grid.yaml")
+    assert result.exit_code == 0, result.output
+    assert "a sweep of 12 problems, each valid; robots: pr2 (12)" in result.stdout
+    sweep = write_yaml(
+        tmp_path,
+        f"""
+        sweep:
+          base: {REFERENCE}
+          name: s
+          grid:
+            robot: [pr2, baxter]
+            object.size: [0.3, 2.0]
+        """,
+    )
+    result = invoke("validate", sweep)
+    assert result.exit_code == 2, result.output
+    line = result.stderr.strip()
+    assert is_one_line(line) and "[s.robot-pr2.size-2]: object" in line, line
+
+
 @pytest.mark.parametrize("case", BAD_INPUTS, ids=[c.id for c in BAD_INPUTS])
 def test_validate_bad_input(tmp_path, case: BadInput):
     path = case.write(tmp_path)

@@ -182,32 +182,52 @@ def _print_result(result) -> None:  # noqa: ANN001 - Result, imported lazily
     out.print(table)
 
 
+def _check_problem(loaded):  # noqa: ANN001, ANN202 - a LoadedSpec; pipeline types, lazily
+    """What ``validate`` checks of one problem; its robot, object, samples and goals."""
+    from optgesture import pipeline
+
+    pipeline.speech_of(loaded)
+    robot = pipeline.resolve_robot(loaded)
+    obj = pipeline.place_object(loaded, robot)
+    samples = pipeline.sample_object(loaded, obj, robot)
+    return robot, obj, samples, pipeline.make_goals(loaded, robot, obj, samples)
+
+
 @app.command()
 def validate(
-    spec: Annotated[Path, typer.Argument(help="Gesture problem (YAML).")],
+    spec: Annotated[Path, typer.Argument(help="Gesture problem or sweep (YAML).")],
     verbose: Verbose = 0,
 ) -> None:
-    """Check a spec without solving: schema, robot, object, sampling, goals and reach."""
-    from optgesture import pipeline
+    """Check a spec without solving: schema, robot, object, sampling, goals and reach.
+
+    A sweep file: every problem it expands to, each named in its error.
+    """
+    from optgesture.batch import collect
+    from optgesture.batch.sweep import is_sweep
     from optgesture.spec import load_spec
+    from optgesture.spec.load import read_yaml
 
     _setup_logging(verbose)
     try:
-        loaded = load_spec(spec)
-        pipeline.speech_of(loaded)
-        robot = pipeline.resolve_robot(loaded)
-        obj = pipeline.place_object(loaded, robot)
-        samples = pipeline.sample_object(loaded, obj, robot)
-        goals = pipeline.make_goals(loaded, robot, obj, samples)
+        if is_sweep(read_yaml(spec)):
+            jobs = collect([str(spec)], limit=None)
+            robots: dict[str, int] = {}
+            for job in jobs:
+                robot, _, _, _ = _check_problem(job.loaded())
+                robots[robot.name] = robots.get(robot.name, 0) + 1
+            what = ", ".join(f"{name} ({n})" for name, n in sorted(robots.items()))
+            text = f"{spec}: a sweep of {len(jobs)} problems, each valid; robots: {what}"
+        else:
+            robot, obj, samples, goals = _check_problem(load_spec(spec))
+            text = (
+                f"{spec}: robot {robot.name} ({robot.nv} joints, "
+                f"{robot.n_effectors} hands), {obj.source} of {obj.size:.3f} m, "
+                f"{len(samples)} {samples.mode} samples -> {goals.n_tuples} tuples"
+            )
     except OptGestureError as exc:
         raise _bad_input(exc) from None
     out.print(
-        "[green]valid[/]: "
-        + escape(
-            f"{spec}: robot {robot.name} ({robot.nv} joints, "
-            f"{robot.n_effectors} hands), {obj.source} of {obj.size:.3f} m, "
-            f"{len(samples)} {samples.mode} samples -> {goals.n_tuples} tuples"
-        ),
+        "[green]valid[/]: " + escape(text),
         highlight=False,
         soft_wrap=True,
     )
