@@ -283,6 +283,13 @@ def make_goals(loaded: LoadedSpec, robot: Robot, obj: PlacedObject, samples: Sam
         else:
             key = "goals"
         raise SpecError(loaded.source, key, msg) from None
+    if goals.n_tuples < 2:  # a stroke goes from one tuple to the next (keyframes: >= 2)
+        n = robot.n_effectors
+        raise SpecError(
+            loaded.source,
+            "sampling.n",
+            f"{n} points make a single {n}-tuple: a stroke needs at least 2; use N >= {2 * n}",
+        )
     K = loaded.spec.optimization.knots
     if K is not None and K < goals.n_tuples:
         raise SpecError(

@@ -265,6 +265,12 @@ BAD_INPUTS: tuple[BadInput, ...] = (
         ("31", "N=30 or N=32"),
     ),
     BadInput(
+        "n_one_tuple",
+        SPHERE + "sampling: {n: 2}\n",
+        "sampling.n",
+        ("single 2-tuple", "use N >= 4"),
+    ),
+    BadInput(
         "tuple_wrong_length",
         SPHERE + "sampling: {n: 4}\ngoals: {tuples: [[0, 1], [2]]}\n",
         "goals.tuples",
@@ -367,6 +373,12 @@ BAD_INPUTS: tuple[BadInput, ...] = (
         "object:\n  keyframes:\n    - [[0, 0.1, 0], [0, -0.1, 0]]\n    - [[0, 0.1, 0.1]]\n",
         "object.keyframes[1]",
         ("1 positions", "2 hands", "left, right"),
+    ),
+    BadInput(
+        "one_keyframe",
+        "object:\n  keyframes:\n    - [[0, 0.1, 0], [0, -0.1, 0]]\n",
+        "object.keyframes",
+        ("at least two keyframes, got 1",),
     ),
 )
 

@@ -68,12 +68,17 @@ class ObjectSpec(_Strict):
     rotation_deg: Vec3 | None = None
     simplify: Literal["none", "hull", "box"] = "none"
 
+    @field_validator("keyframes")
+    @classmethod
+    def _two_keyframes(cls, v: list | None) -> list | None:
+        if v is not None and len(v) < 2:
+            raise ValueError(f"a use gesture needs at least two keyframes, got {len(v)}")
+        return v
+
     @model_validator(mode="after")
     def _one_source(self) -> ObjectSpec:
         if sum(x is not None for x in (self.primitive, self.mesh, self.keyframes)) != 1:
             raise ValueError("give exactly one of 'primitive', 'mesh' or 'keyframes'")
-        if self.keyframes is not None and len(self.keyframes) < 2:
-            raise ValueError("'keyframes' needs at least two keyframes")
         if self.mesh is not None and self.params:
             raise ValueError("'params' apply to primitives only")
         return self
