@@ -370,5 +370,8 @@ def test_an_interrupted_pool_does_not_wait_for_its_running_problems():
         workers = list(pool._pool._processes.values())
         raise KeyboardInterrupt
     assert time.perf_counter() - t0 < 30
+    deadline = time.time() + 10
+    while any(w.is_alive() for w in workers) and time.time() < deadline:
+        time.sleep(0.1)
     assert not any(w.is_alive() for w in workers)
     assert pool._pool is None

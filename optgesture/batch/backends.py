@@ -217,7 +217,10 @@ class LocalPool(Backend):
         for proc in processes:
             proc.terminate()
         for proc in processes:
-            proc.join(timeout=5)
+            proc.join(timeout=2)
+            if proc.is_alive():  # SIGTERM not yet acted on (a loaded machine): SIGKILL
+                proc.kill()
+                proc.join(timeout=5)
         self._pool = None
 
 
