@@ -28,7 +28,15 @@ from optgesture.legibility.stages import view_direction
 from optgesture.robot.config import find_robot_config
 from optgesture.robot.model import Robot, load_robot
 from optgesture.robot.reach import unreachable
-from optgesture.shapes import PRIMITIVES, Samples, load_mesh, make_primitive, normalize, sample
+from optgesture.shapes import (
+    PRIMITIVES,
+    Samples,
+    load_mesh,
+    make_primitive,
+    normalize,
+    require_file,
+    sample,
+)
 from optgesture.shapes.symmetry import is_mirror_symmetric, sample_mirrored
 from optgesture.spec import LoadedSpec
 from optgesture.timing.speech import Speech, speech_from_spec
@@ -89,13 +97,17 @@ def check_files(loaded: LoadedSpec) -> None:
 
     """
     robot_config_path(loaded)
-    mesh = loaded.spec.object.mesh
-    if mesh is not None:
-        path = Path(mesh).expanduser()
-        path = path if path.is_absolute() else loaded.base_dir / path
-        if not path.is_file():
-            what = "is a directory, not a mesh file" if path.is_dir() else "file not found"
-            raise SpecError(loaded.source, "object.mesh", f"{path.name}: {what} ({path})")
+    if loaded.spec.object.mesh is not None:
+        try:
+            require_file(mesh_path(loaded))
+        except MeshError as exc:
+            raise SpecError(loaded.source, "object.mesh", str(exc)) from None
+
+
+def mesh_path(loaded: LoadedSpec) -> Path:
+    """The spec's ``object.mesh`` file; a relative path starts from the spec's folder."""
+    path = Path(loaded.spec.object.mesh or "").expanduser()
+    return path if path.is_absolute() else loaded.base_dir / path
 
 
 def keyframe_points(loaded: LoadedSpec, robot: Robot) -> np.ndarray:
@@ -150,8 +162,7 @@ def place_object(loaded: LoadedSpec, robot: Robot) -> PlacedObject:
             raw, source = make_primitive(o.primitive, o.params), f"primitive:{o.primitive}"
         else:
             key = "object.mesh"
-            path = Path(o.mesh).expanduser()  # type: ignore[arg-type]
-            path = path if path.is_absolute() else loaded.base_dir / path
+            path = mesh_path(loaded)
             raw, source = load_mesh(path), str(path)
         if o.simplify == "hull":
             raw = raw.convex_hull

@@ -1,6 +1,6 @@
 """Object shapes: primitives, mesh files, and evenly spaced samples on them."""
 
-from optgesture.shapes.meshes import MESH_FORMATS, clean_mesh, load_mesh, normalize
+from optgesture.shapes.meshes import MESH_FORMATS, clean_mesh, load_mesh, normalize, require_file
 from optgesture.shapes.primitives import PRIMITIVES, make_primitive, primitive_defaults
 from optgesture.shapes.samples import SampleMode, Samples
 from optgesture.shapes.sampling import (
@@ -20,6 +20,7 @@ __all__ = [
     "Samples",
     "clean_mesh",
     "load_mesh",
+    "require_file",
     "make_primitive",
     "normalize",
     "primitive_defaults",

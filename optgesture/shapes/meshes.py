@@ -90,6 +90,18 @@ def clean_mesh(mesh: trimesh.Trimesh, name: str = "<mesh>") -> trimesh.Trimesh:
     return mesh
 
 
+def require_file(path: Path) -> None:
+    """Check that a mesh file exists (nothing is read).
+
+    Raises:
+        MeshError: ``path`` is missing or a directory; the message starts with its name.
+
+    """
+    if not path.is_file():
+        what = "is a directory, not a mesh file" if path.is_dir() else "file not found"
+        raise MeshError(f"{path.name}: {what} ({path})")
+
+
 def load_mesh(path: str | Path) -> trimesh.Trimesh:
     """Load a mesh file as one clean triangle mesh, in the file's own units and frame.
 
@@ -109,9 +121,7 @@ def load_mesh(path: str | Path) -> trimesh.Trimesh:
 
     """
     path = Path(path)
-    if not path.is_file():
-        what = "is a directory, not a mesh file" if path.is_dir() else "file not found"
-        raise MeshError(f"{path.name}: {what} ({path})")
+    require_file(path)
     file_type = path.suffix.lower().lstrip(".")
     if file_type not in MESH_FORMATS:
         raise MeshError(

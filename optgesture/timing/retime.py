@@ -181,17 +181,18 @@ def retime(
 
     key = (q.tobytes(), params.tobytes(), interpolation, vunit.tobytes(), aunit.tobytes())
     scale = 1.0
+    uniform_ends = False
     for attempt in range(MAX_ATTEMPTS):
         try:
             sd = _memo_velocities(memo, (*key, scale), path, vunit * scale, aunit * scale)
         except RetimingError as exc:
-            if key[-1] == "uniform ends":
+            if uniform_ends:
                 raise
             # toppra's seidel solver can fail on the point a hair from a path end, where
             # q'(s) is ~1e-5 of q''(s): the near-uniform grid does without it
             logger.info("%s on the refined grid; again on the near-uniform one", exc)
             path = build_path(q, params, _n_grid(n_distinct), ramp, interpolation, False)
-            key = (*key, "uniform ends")
+            uniform_ends, key = True, (*key, "uniform ends")
             sd = _memo_velocities(memo, (*key, scale), path, vunit * scale, aunit * scale)
         sd = sd / tau
         minimal = float(grid_times(path.gridpoints, sd)[-1])
