@@ -2,7 +2,7 @@
 
 :func:`optgesture.solve` records into a fresh :class:`StageTimes` (``Result.stage_times``);
 the stages mark themselves with :func:`stage`. Outside a recording, :func:`stage` costs a
-context-variable lookup and records nothing. Stages do not nest: an inner stage's time is
+context-variable lookup and records nothing. A stage inside another counts once: its time is
 taken out of the outer one's, so the times add up to (at most) the solve's wall time.
 
 Stages (see :data:`STAGES`): ``prepare`` (robot, object, viewers, sampling, goals),
