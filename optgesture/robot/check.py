@@ -102,9 +102,9 @@ def _collisions(robot: Robot, check: RobotCheck) -> None:
         check.notes.append("collisions use the config's capsule proxies (no meshes found)")
     elif check.geometry == "visual":
         check.notes.append("the URDF has no collision geometry: the visual meshes are used")
-    # every gesture starts and ends at rest: there, the arms must keep the margin
-    level = "hull" if check.geometry == "proxies" else "mesh"
-    rest = check_trajectory(robot, [0.0], [robot.rest], level=level, model=model)
+    # every gesture starts and ends at rest: there, the arms must keep the margin (checked as
+    # verification does by default: on meshes, or on the proxies that stand in for them)
+    rest = check_trajectory(robot, [0.0], [robot.rest], level="mesh", model=model)
     closest = min(rest.minima.values(), key=lambda m: m.distance, default=None)
     if closest is not None and closest.distance < model.margin:
         how = (
