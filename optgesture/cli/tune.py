@@ -65,18 +65,18 @@ def tune(
         task = progress.add_task("tune", total=trials, best="-")
         best = [float("inf")]
 
-        def on_start(done: int, so_far: float | None) -> None:  # the input is checked
-            if so_far is not None:
-                best[0] = so_far
+        def show(completed: int, value: float | None) -> None:
+            if value is not None:
+                best[0] = min(best[0], value)
             shown = f"{best[0]:.4f}" if best[0] < float("inf") else "-"
-            progress.update(task, completed=done, best=shown)
+            progress.update(task, completed=completed, best=shown)
+
+        def on_start(done: int, so_far: float | None) -> None:  # the input is checked
+            show(done, so_far)
             progress.start()
 
         def on_trial(trial) -> None:  # noqa: ANN001 - optuna's FrozenTrial
-            if trial.value is not None:
-                best[0] = min(best[0], trial.value)
-            shown = f"{best[0]:.4f}" if best[0] < float("inf") else "-"
-            progress.update(task, completed=trial.number + 1, best=shown)
+            show(trial.number + 1, trial.value)
 
         try:
             result = run_tune(spec, trials, storage, study, prios, param, seed, on_trial, on_start)
