@@ -28,7 +28,7 @@ from optgesture.goals.goalset import GoalError
 from optgesture.legibility.stages import view_direction
 from optgesture.robot.config import find_robot_config
 from optgesture.robot.model import Robot, load_robot
-from optgesture.robot.reach import unreachable
+from optgesture.robot.reach import arm_reach, unreachable
 from optgesture.shapes import (
     PRIMITIVES,
     Samples,
@@ -284,7 +284,19 @@ def scene_of(loaded: LoadedSpec, obj: PlacedObject, robot: Robot) -> Scene:
         plane_offset=float((np.asarray(sag.point) - t) @ lateral),
         separation=opt.hand_distance(robot.config.min_effector_distance) + opt.separation_margin,
         knots=count // n,
+        span=hands_span(robot),
     )
+
+
+def hands_span(robot: Robot) -> float:
+    """An upper bound on how far apart the hands can be [m]; inf for one hand.
+
+    The shoulders' distance plus both arms' reach (:func:`~optgesture.robot.reach.arm_reach`).
+    """
+    if robot.n_effectors != 2:
+        return float("inf")
+    shoulders, reach = arm_reach(robot)
+    return float(np.linalg.norm(shoulders[0] - shoulders[1]) + reach.sum())
 
 
 def depict(loaded: LoadedSpec, obj: PlacedObject, robot: Robot) -> Strokes:

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from optgesture.depiction import DepictionError, auto, choose, enclose
+from optgesture.depiction import DepictionError, auto, choose, enclose, trace
+from optgesture.depiction.contours import contours
 
 from .test_trace import SEPARATION, _mesh, _scene
 
@@ -36,13 +37,51 @@ def test_enclose_needs_two_hands():
 
 
 @pytest.mark.parametrize(
-    ("size", "hands", "expected"),
-    [(0.30, 2, "trace"), (0.12, 2, "enclose"), (0.12, 1, "trace")],
+    ("mesh", "hands", "expected"),
+    [
+        (("sphere", 0.30, {}), 2, "trace"),
+        (("sphere", 0.12, {}), 2, "trace"),  # rotate: the hands a diameter (0.12 m) apart
+        (("sphere", 0.08, {}), 2, "enclose"),  # narrower than the separation (0.11 m)
+        (("sphere", 0.08, {}), 1, "trace"),
+        # a flat bar, 0.5 x 0.06 m seen: rotate brings the hands 0.06 m apart, mirror stops
+        # 0.055 m short of the middle at the top and bottom: 80% of the outline
+        (("box", 0.50, {"x": 0.1, "y": 1.0, "z": 0.12}), 2, "enclose"),
+        (("box", 0.50, {"x": 0.1, "y": 1.0, "z": 0.12}), 1, "trace"),
+    ],
 )
-def test_auto_chooses_from_the_size_against_the_separation_and_says_why(size, hands, expected):
-    scene = _scene(_mesh("sphere", size=size), hands=hands, knots=16)
-    name, why = choose(scene)
-    assert name == expected
+def test_auto_traces_what_the_hands_can_draw_and_says_why(mesh, hands, expected):
+    name, size, params = mesh
+    scene = _scene(_mesh(name, size=size, **params), hands=hands, knots=16)
+    chosen, why = choose(scene)
+    assert chosen == expected
     strokes = auto(scene)
     assert strokes.technique == expected
     assert strokes.reason.startswith("auto: ") and why in strokes.reason
+    if expected == "enclose":  # what tracing would have drawn: independently, less than 90%
+        try:
+            drawn = trace(scene)
+        except DepictionError:
+            return
+        contour = sum(c.length for c in contours(scene))
+        assert sum(drawn.lengths()) < 0.9 * contour
+        assert f"{sum(drawn.lengths()) / contour:.0%}" in why
+
+
+def test_enclose_holds_a_box_by_its_sides_not_its_top_edge():
+    strokes = enclose(_scene(_mesh("box", size=0.30)))
+    (a,), (b,) = strokes.hands
+    assert np.abs(a.points[:, 1] - 0.15).max() < 1e-6  # on the left side face's edge
+    assert np.abs(b.points[:, 1] + 0.15).max() < 1e-6
+    height = np.concatenate([a.points, b.points])[:, 2]
+    assert height.max() == pytest.approx(0.06, abs=0.005)  # the middle fifth each way
+    assert height.min() == pytest.approx(-0.06, abs=0.005)
+
+
+def test_enclose_refuses_an_object_wider_than_the_hands_can_be_apart():
+    mesh = _mesh("sphere", size=0.30)
+    wide = _scene(mesh)
+    narrow = type(wide)(*[getattr(wide, f) for f in wide.__dataclass_fields__][:-1], 0.29)
+    enclose(type(wide)(*[getattr(wide, f) for f in wide.__dataclass_fields__][:-1], 0.31))
+    wider = r"(299|300) mm wide, wider than the hands can be apart \(at most 290 mm"
+    with pytest.raises(DepictionError, match=wider):
+        enclose(narrow)

@@ -531,6 +531,13 @@ BAD_INPUTS: tuple[BadInput, ...] = (
         "depiction.technique",
         ("narrower than the hands' separation",),
     ),
+    BadInput(
+        "enclose_wider_than_the_arms_span",
+        "object: {primitive: box, size: 2.5, centre: [0.6, 0, 0.8], rotation_deg: [0, 0, 0]}\n"
+        "sampling: {n: 24}\ndepiction: {technique: enclose}\n",
+        "depiction.technique",
+        ("2500 mm wide", "wider than the hands can be apart", "use trace"),
+    ),
 )
 
 

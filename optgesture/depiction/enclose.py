@@ -15,6 +15,10 @@ from .strokes import DepictionError, Scene, Stroke, Strokes, resample_stroke
 
 #: Half the height of each hand's stroke along the side, as a share of the silhouette height.
 REACH = 0.2
+#: Points this close to the widest (a share of the width) belong to the widest part.
+WIDEST = 0.01
+#: Heights at which a hand's stroke takes the silhouette's outermost point.
+ROWS = 40
 
 
 def axes(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
@@ -33,7 +37,8 @@ def enclose(scene: Scene, hands: str = "auto") -> Strokes:
         hands: ignored (the hands are placed, not assigned).
 
     Raises:
-        DepictionError: not two hands, or a degenerate silhouette.
+        DepictionError: not two hands, a degenerate silhouette, or an object wider than the
+            hands can be apart (``scene.span``).
 
     """
     del hands
@@ -46,15 +51,20 @@ def enclose(scene: Scene, hands: str = "auto") -> Strokes:
     reach = REACH * float(np.ptp(height))
     strokes = []
     for sign in (1.0, -1.0):
-        widest = int(np.argmax(sign * across))
-        near = np.abs(height - height[widest]) <= reach
-        near &= sign * (across - scene.plane_offset) > 0  # this hand's side only
-        rows = np.flatnonzero(near)
-        rows = rows[np.argsort(-height[rows], kind="stable")]  # top to bottom
-        pts = p[rows]
-        nrm = np.tile(sign * side, (len(rows), 1))  # outward: the palm faces the other hand
+        out = sign * across
+        widest = out >= out.max() - WIDEST * float(np.ptp(across))  # a box: its whole side
+        middle = 0.5 * (height[widest].max() + height[widest].min())
+        pts = _side(p, out, height, middle - reach, middle + reach)
+        nrm = np.tile(sign * side, (len(pts), 1))  # outward: the palm faces the other hand
         strokes.append(resample_stroke(pts, nrm, scene.knots))
     gap = float(np.min((strokes[0].points - strokes[1].points) @ side))
+    width = float(np.max((strokes[0].points - strokes[1].points) @ side))
+    if width > scene.span:
+        raise DepictionError(
+            f"enclose: the object is {width * 1000:.0f} mm wide, wider than the hands can be "
+            f"apart (at most {scene.span * 1000:.0f} mm, the shoulders' distance plus both "
+            "arms' reach); use trace or a smaller object.size"
+        )
     if gap < scene.separation:  # narrower than the hands may come: both move out
         shift = 0.5 * (scene.separation - gap) * (1.0 + 1e-6)
         strokes = [
@@ -67,3 +77,23 @@ def enclose(scene: Scene, hands: str = "auto") -> Strokes:
     first = int(np.argmax(scene.sides))
     ordered = (strokes[0], strokes[1]) if first == 0 else (strokes[1], strokes[0])
     return Strokes(tuple((s,) for s in ordered), "enclose", why, scene.view.copy(), "outline")
+
+
+def _side(
+    points: np.ndarray, out: np.ndarray, height: np.ndarray, low: float, high: float
+) -> np.ndarray:
+    """The silhouette's side: its outermost points between two heights, top to bottom.
+
+    At each of :data:`ROWS` heights between ``low`` and ``high``, the contour point with the
+    largest ``out`` (the side, not a box's top edge).
+    """
+    edges = np.linspace(high, low, ROWS + 1)
+    rows = []
+    for top, bottom in zip(edges[:-1], edges[1:], strict=True):
+        inside = np.flatnonzero((height <= top) & (height >= bottom))
+        if len(inside):
+            rows.append(int(inside[np.argmax(out[inside])]))
+    rows = list(dict.fromkeys(rows))  # a point met twice (a short contour) once
+    if len(rows) < 2:
+        raise DepictionError("enclose: the silhouette has no side to hold (zero height)")
+    return points[rows]

@@ -28,6 +28,8 @@ class Scene:
         plane_offset: the sagittal plane is ``x . lateral = plane_offset`` [m].
         separation: least distance the hands keep (the minimum plus the margin) [m].
         knots: targets per hand (>= 2).
+        span: an upper bound on how far apart the hands can be (the shoulders' distance plus
+            both arms' reach) [m]; inf: unknown.
 
     """
 
@@ -39,6 +41,7 @@ class Scene:
     plane_offset: float
     separation: float
     knots: int
+    span: float = float("inf")
 
     @property
     def n_hands(self) -> int:
