@@ -305,7 +305,7 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
         if s.object.keyframes is not None:  # a use gesture: its shape is the keyframes' path
             shape = keyframe_path(goals.positions)
         else:
-            mode = "surface" if s.depiction.resolved(s.sampling.mode) == "points" else "outline"
+            mode = "surface" if s.technique == "points" else "outline"
             shape = shape_points(obj.mesh, obj.T_base_object, mode, audience.direction)
         metrics.update(
             legibility_metrics(

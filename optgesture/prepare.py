@@ -25,6 +25,7 @@ from optgesture.errors import (
 )
 from optgesture.goals import GoalSet, build_goalset
 from optgesture.goals.goalset import GoalError
+from optgesture.goals.tuples import valid_count_hint
 from optgesture.legibility.stages import view_direction
 from optgesture.robot.config import find_robot_config
 from optgesture.robot.model import Robot, load_robot
@@ -229,7 +230,7 @@ def sample_object(loaded: LoadedSpec, obj: PlacedObject, robot: Robot | None = N
         norm = np.linalg.norm(away, axis=1, keepdims=True)
         normals = np.where(norm > 1e-9, away / np.maximum(norm, 1e-12), [1.0, 0.0, 0.0])
         return Samples(P, normals, "surface")
-    technique = loaded.spec.depiction.resolved(s.mode)
+    technique = loaded.spec.technique
     if technique in STROKE_TECHNIQUES and robot is not None:
         return depict(loaded, obj, robot).to_samples()
     mode = "outline" if technique == "outline" else "surface"
@@ -268,8 +269,11 @@ def scene_of(loaded: LoadedSpec, obj: PlacedObject, robot: Robot) -> Scene:
     """
     n, count = robot.n_effectors, loaded.spec.sampling.n
     if count % n or count < 2 * n:
+        hint = f"N={2 * n}" if count < 2 * n else valid_count_hint(count, n)
         raise SpecError(
-            loaded.source, "sampling.n", f"{count} targets: use a multiple of {n} hands, >= {2 * n}"
+            loaded.source,
+            "sampling.n",
+            f"{count} targets: use a multiple of {n} hands, >= {2 * n} ({hint})",
         )
     R, t = obj.T_base_object[:3, :3], obj.T_base_object[:3, 3]
     sag = robot.config.sagittal
@@ -310,7 +314,7 @@ def depict(loaded: LoadedSpec, obj: PlacedObject, robot: Robot) -> Strokes:
     d = loaded.spec.depiction
     scene = scene_of(loaded, obj, robot)
     try:
-        strokes = STROKE_TECHNIQUES[d.resolved(loaded.spec.sampling.mode)](scene, d.hands)
+        strokes = STROKE_TECHNIQUES[loaded.spec.technique](scene, d.hands)
     except DepictionError as exc:
         raise SpecError(loaded.source, "depiction.technique", str(exc)) from None
     log.info("depiction: %s (%s)", strokes.technique, strokes.reason)
@@ -320,7 +324,7 @@ def depict(loaded: LoadedSpec, obj: PlacedObject, robot: Robot) -> Strokes:
 def uses_strokes(loaded: LoadedSpec) -> bool:
     """Whether the spec's technique draws strokes (their knots are the tuples, in order)."""
     s = loaded.spec
-    return s.object.keyframes is None and s.depiction.resolved(s.sampling.mode) in STROKE_TECHNIQUES
+    return s.object.keyframes is None and s.technique in STROKE_TECHNIQUES
 
 
 def effector_sides(robot: Robot) -> np.ndarray:
@@ -335,7 +339,7 @@ def make_goals(loaded: LoadedSpec, robot: Robot, obj: PlacedObject, samples: Sam
     g, sag = loaded.spec.goals, robot.config.sagittal
     manual, order = g.tuples, g.order
     if uses_strokes(loaded) and (manual is not None or order != "auto"):
-        technique = loaded.spec.depiction.technique
+        technique = loaded.spec.technique
         key = "goals.tuples" if manual is not None else "goals.order"
         raise SpecError(
             loaded.source,

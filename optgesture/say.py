@@ -138,10 +138,7 @@ def gesture_spec(
         "name": f"say_{e.name.replace(' ', '_')}",
         "robot": str(robot.config_path),
         "object": {"size": traced_size(e.spec.size, robot)},
-        "sampling": {
-            "mode": "surface" if c.representation == "form" else "outline",
-            "n": POINTS.get(c.representation, 24),
-        },
+        "sampling": {"n": POINTS.get(c.representation, 24)},  # depiction.technique: auto
         "timing": {
             "utterance": decision.resolution.utterance,
             "keyword": decision.resolution.keyword,

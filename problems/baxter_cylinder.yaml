@@ -8,7 +8,6 @@ object:
   rotation_deg: [0, 0, 0]     # [deg] as designed (no viewpoint search)
   centre: [0.85, 0.0, 0.30]   # [m]
 sampling:
-  mode: surface
   n: 32
 verify:
   position_mm: 5.0

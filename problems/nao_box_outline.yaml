@@ -10,11 +10,7 @@ object:
   rotation_deg: [0, 0, 0]              # [deg] as designed (no viewpoint search)
   centre: [0.127, 0.0, 0.0]            # [m] in front of the chest
 sampling:
-  mode: outline
   n: 16
   view_direction: [1, 0, 0]            # the viewer stands in front of the robot
-goals:
-  grouping: separated        # no pair closer than the hands may come (mirror pairs on a
-                             # small object leave most targets out of the hands' reach)
 verify:
   position_mm: 5.0

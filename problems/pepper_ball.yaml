@@ -8,15 +8,10 @@ object:
   size: 0.094                # [m] diameter
   centre: [0.22, 0.0, 0.80]  # [m] in front of the belly
 sampling:
-  mode: surface
-  n: 16                      # 32 miss the 5 mm tolerance at the workspace's edge
-  seed: 0
+  n: 16
 optimization:
   weights:
     position: 1.0e5
     orientation: 10.0        # x 0.1 on Pepper (robot config's orientation_scale)
-goals:
-  grouping: separated        # no pair closer than the hands may come (mirror pairs on a
-                             # small object leave most targets out of the hands' reach)
 verify:
   position_mm: 5.0

@@ -6,9 +6,7 @@ object:
   size: 0.30                 # [m] diameter
   centre: [0.60, 0.0, 0.79]  # [m] 0.65 m in front of the torso, at shoulder height
 sampling:
-  mode: surface
-  n: 32                      # 16 pairs, one per knot
-  seed: 0
+  n: 32                      # 16 targets per hand along its half of the outline
 optimization:
   weights:
     position: 1.0e5

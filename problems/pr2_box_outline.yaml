@@ -9,7 +9,6 @@ object:
   rotation_deg: [0, 0, 0]     # [deg] as designed (no viewpoint search)
   centre: [0.62, 0.0, 0.85]            # [m]
 sampling:
-  mode: outline
   n: 24
   view_direction: [1, 0, 0]            # the viewer stands in front of the robot
 verify:

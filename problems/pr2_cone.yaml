@@ -6,5 +6,4 @@ object:
   primitive: cone
   size: 0.30                 # [m] the largest extent
 sampling:
-  mode: surface
   n: 24

@@ -8,7 +8,6 @@ object:
   size: 0.16                 # [m] diameter
   centre: [0.60, 0.0, 0.80]  # [m]
 sampling:
-  mode: surface
   n: 24
 verify:
   position_mm: 5.0

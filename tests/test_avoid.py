@@ -61,17 +61,20 @@ def test_slots_keep_the_tightest_rows():
 
 
 # problems whose arms interpenetrate (or sink into the body) when the optimizer ignores
-# collisions, with the pair group that penetrates
+# collisions, with the pair group that penetrates; drawn with the seed's sampling baselines
+# (points, outline), whose targets bring the hands together (the traced strokes keep them apart)
 CROSSING = [
     ("pr2_box_outline", "arm-arm"),
     ("pr2_small_ball", "arm-arm"),
     ("pr2_torus", "arm-arm"),
     ("pr2_box_close", "arm-body"),
 ]
+BASELINE = {"pr2_box_outline": "outline"}  # the others: points
 
 
 def _solve(name: str, avoid: bool):
     data = yaml.safe_load((PROBLEMS / f"{name}.yaml").read_text())
+    data.setdefault("depiction", {})["technique"] = BASELINE.get(name, "points")
     data.setdefault("optimization", {})["avoid_collisions"] = avoid
     data["degradation"] = {"enabled": False}  # the collision handling itself is under test
     return optgesture.solve(spec_from_dict(data, source=f"{name}.yaml"))

@@ -168,7 +168,8 @@ def test_unreachable_targets_are_all_listed(tmp_path):
 
 def test_some_targets_out_of_reach_blame_the_size(tmp_path):
     # no centre given: the object is too big for the default gesture space
-    path = write_yaml(tmp_path, "object: {primitive: sphere, size: 3.0}\n")
+    spec = "object: {primitive: sphere, size: 3.0}\nsampling: {mode: surface}\n"  # points
+    path = write_yaml(tmp_path, spec)
     exc = _raises(path, UnreachableTargetsError)
     assert exc.key == "object.size"
     assert 0 < len(exc.targets) < 32

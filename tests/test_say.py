@@ -31,7 +31,8 @@ def test_choose_reports_every_choice():
 def test_outline_spec_is_a_slab_facing_the_viewer(tmp_path):
     d = choose("Look at this star", "pr2")
     spec = gesture_spec(d, load_robot("pr2"), None, tmp_path)
-    assert spec["sampling"]["mode"] == "outline" and spec["object"]["rotation_deg"] == [0, 0, 0]
+    assert "mode" not in spec["sampling"] and "depiction" not in spec  # technique: auto
+    assert spec["object"]["rotation_deg"] == [0, 0, 0]
     assert (tmp_path / "star_outline.obj").is_file()
     assert spec["timing"]["keyword"] == "star"
 

@@ -61,7 +61,8 @@ def test_defaults_fill_in():
     assert spec.object.size is None and spec.object.centre is None
     assert spec.object.rotation_deg is None  # the viewpoint search turns it
     s = spec.sampling
-    assert (s.mode, s.n, s.seed, s.view_direction) == ("surface", 32, 0, None)  # audience's
+    assert (s.mode, s.n, s.seed, s.view_direction) == (None, 32, 0, None)  # audience's
+    assert spec.depiction.technique is None and spec.technique == "auto"
     g = spec.goals
     assert (g.grouping, g.tuples, g.order) == ("auto", None, "auto")
     o = spec.optimization
@@ -161,7 +162,8 @@ def test_json_schema_structure():
     n = defs["SamplingSpec"]["properties"]["n"]
     assert (n["type"], n["minimum"], n["maximum"], n["default"]) == ("integer", 1, 4096, 32)
     mode = defs["SamplingSpec"]["properties"]["mode"]
-    assert set(mode["enum"]) == {"surface", "outline"}
+    assert {"enum": ["surface", "outline"], "type": "string"} in mode["anyOf"]
+    assert {"type": "null"} in mode["anyOf"] and mode["default"] is None  # unset: technique
     size = defs["ObjectSpec"]["properties"]["size"]
     assert {"type": "number", "exclusiveMinimum": 0, "maximum": 5.0} in size["anyOf"]
     order = defs["GoalsSpec"]["properties"]["order"]

@@ -392,9 +392,15 @@ BAD_INPUTS: tuple[BadInput, ...] = (
     ),
     BadInput(
         "n_one_tuple",
-        SPHERE + "sampling: {n: 2}\n",
+        SPHERE + "sampling: {mode: surface, n: 2}\n",
         "sampling.n",
         ("single 2-tuple", "use N >= 4"),
+    ),
+    BadInput(
+        "n_one_knot_per_hand",
+        SPHERE + "sampling: {n: 2}\n",
+        "sampling.n",
+        ("2 targets", "multiple of 2 hands, >= 4", "N=4"),
     ),
     BadInput(
         "tuple_wrong_length",

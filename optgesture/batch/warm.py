@@ -47,7 +47,7 @@ def group_key(job: Job) -> tuple:
         s.robot,
         json.dumps(shape, default=str),
         s.sampling.mode,
-        s.depiction.technique,
+        s.technique,
         s.sampling.n,
         s.goals.grouping,
         json.dumps(s.goals.tuples),

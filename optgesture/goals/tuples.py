@@ -31,7 +31,8 @@ MIRROR_TOL_FRACTION = 0.1
 #: Local search is run from this many of the best nearest-neighbour paths (fewer when large).
 
 
-def _valid_count_hint(count: int, n: int) -> str:
+def valid_count_hint(count: int, n: int) -> str:
+    """The valid sample counts nearest ``count`` for ``n`` hands (``N=30 or N=32``)."""
     lo, hi = (count // n) * n, (count // n + 1) * n
     if lo == 0 or hi - count < count - lo:
         return f"N={hi}"
@@ -113,7 +114,7 @@ def group_tuples(
     if count == 0 or count % n:
         raise GoalError(
             f"{count} points cannot form {n}-tuples: N must be a multiple of n={n}; "
-            f"use {_valid_count_hint(count, n)}"
+            f"use {valid_count_hint(count, n)}"
         )
     if n == 1:
         return np.arange(count)[:, None]

@@ -112,7 +112,10 @@ class SamplingSpec(_Strict):
     """How points are sampled on the object.
 
     Attributes:
-        mode: ``surface`` (3D gesture) or ``outline`` (2D silhouette).
+        mode: the baseline samplers' mode, used only when ``depiction.technique`` is unset:
+            ``surface`` (even samples of the surface, as ``depiction.technique: points``) or
+            ``outline`` (even samples of the silhouette, as ``depiction.technique:
+            outline``); unset: ``depiction.technique`` decides (default ``auto``).
         n: number of points; a multiple of the number of end-effectors.
         seed: random seed (same seed, same points).
         view_direction: outline mode: direction from the object towards the viewer, in the
@@ -121,7 +124,7 @@ class SamplingSpec(_Strict):
 
     """
 
-    mode: Literal["surface", "outline"] = "surface"
+    mode: Literal["surface", "outline"] | None = None
     n: Annotated[int, Field(ge=1, le=4096), _NO_BOOL] = 32
     seed: Annotated[int, Field(ge=0, le=2**63 - 1), _NO_BOOL] = 0
     view_direction: Direction | None = None
@@ -151,8 +154,10 @@ class DepictionSpec(_Strict):
             ``object.depiction`` says which and why),
             ``points`` (even samples of the surface, as ``sampling.mode: surface``) or
             ``outline`` (even samples of the outline, as ``sampling.mode: outline``);
-            unset: from ``sampling.mode``. ``trace``, ``enclose`` and ``mold`` use
-            ``sampling.n`` as the number of targets (split evenly among the hands).
+            unset: the baseline ``sampling.mode`` names if it is set, ``points`` if
+            ``goals.tuples`` or ``goals.order`` is given, else ``auto``.
+            ``trace``, ``enclose`` and ``mold`` use ``sampling.n`` as the number of targets
+            (split evenly among the hands).
         hands: how two hands share a traced contour: ``rotate`` (each hand takes the half
             on its side, both going the same way round, so the contour closes), ``mirror``
             (both from top to bottom, stopping where they would come closer than the hands'
@@ -164,11 +169,23 @@ class DepictionSpec(_Strict):
     technique: Literal["trace", "enclose", "mold", "auto", "points", "outline"] | None = None
     hands: Literal["auto", "rotate", "mirror"] = "auto"
 
-    def resolved(self, mode: str) -> str:
-        """The technique in force: the set one, else the one ``sampling.mode`` means."""
+    def resolved(self, mode: str | None, manual: bool = False) -> str:
+        """The technique in force.
+
+        Args:
+            mode: ``sampling.mode``.
+            manual: whether ``goals.tuples`` or ``goals.order`` is given (they index samples).
+
+        Returns:
+            The set technique; else the baseline ``mode`` names (``points`` for ``surface``,
+            ``outline``); else ``points`` for manual tuples or orders; else ``auto``.
+
+        """
         if self.technique is not None:
             return self.technique
-        return "points" if mode == "surface" else "outline"
+        if mode is not None:
+            return "points" if mode == "surface" else "outline"
+        return "points" if manual else "auto"
 
 
 # 'auto' or a list of tuple indices; the discriminator keeps pydantic from reporting the
@@ -477,3 +494,10 @@ class GestureSpec(_Strict):
     audience: AudienceSpec = AudienceSpec()
     legibility: LegibilitySpec = LegibilitySpec()
     degradation: DegradationSpec = DegradationSpec()
+
+    @property
+    def technique(self) -> str:
+        """The depiction technique in force (see :meth:`DepictionSpec.resolved`)."""
+        g = self.goals
+        manual = g.tuples is not None or g.order != "auto"
+        return self.depiction.resolved(self.sampling.mode, manual)
