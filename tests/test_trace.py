@@ -85,8 +85,8 @@ def test_two_hands_never_come_closer_than_the_separation(name, params, rotation,
 
 def test_torus_facing_the_viewer_has_two_loops_its_hole_drawn():
     mesh = _mesh("torus", rotation=(0, 90, 0), minor_ratio=0.3)
-    for hands in (1, 2):
-        strokes = trace(_scene(mesh, hands=hands, knots=32 // hands))
+    for hands in (1, 2):  # two hands rotating (auto draws the hole one after the other)
+        strokes = trace(_scene(mesh, hands=hands, knots=32 // hands), "rotate")
         assert all(len(hand) == 2 for hand in strokes.hands)  # outer loop, then the hole
         ring = 0.15 / 1.3  # outer radius = ring (1 + 0.3): the hole's radius is ring * 0.7
         for j, radius in enumerate((0.15, 0.7 * ring)):
@@ -96,8 +96,9 @@ def test_torus_facing_the_viewer_has_two_loops_its_hole_drawn():
 
 
 def test_torus_seen_edge_on_has_no_hole():
-    strokes = trace(_scene(_mesh("torus", minor_ratio=0.3)))  # the ring's axis is +z: edge-on
+    strokes = trace(_scene(_mesh("torus", minor_ratio=0.3)), "mirror")  # its axis +z: edge-on
     assert all(len(hand) == 1 for hand in strokes.hands)
+    assert "hole" not in strokes.reason
 
 
 def test_one_hand_gets_one_continuous_closed_stroke():

@@ -10,6 +10,13 @@ takes the half on its own side:
 - ``mirror``: both halves from the top to the bottom, mirror images of each other. Where they
   would meet (at the top and bottom) the hands stop at the separation, so the drawn shape is
   closed to within the separation.
+- ``alternate``: one hand after the other (:mod:`optgesture.depiction.alternate`): each hand
+  draws its half while the other holds still beside the object, then they swap; the contour
+  closes, in twice the strokes.
+- ``auto``: per contour, ``alternate`` for a hole narrower than :data:`HOLE_HANDS`
+  separations (both arms in a torus's opening collide), else ``rotate`` if it keeps the
+  hands apart, else ``mirror`` if it leaves at most :data:`MIRROR_OPEN` of the contour
+  undrawn, else ``alternate``.
 
 One hand traces each contour whole, from its top back to its top. Every assignment is checked
 at and between its knots: no two hands come closer than the separation, or it is refused.
@@ -19,10 +26,17 @@ from __future__ import annotations
 
 import numpy as np
 
+from .alternate import alternate, in_plane
 from .contours import Contour
 from .strokes import DepictionError, Scene, Stroke, cut, resample_stroke
 
-ASSIGNMENTS = ("auto", "rotate", "mirror")
+ASSIGNMENTS = ("auto", "rotate", "mirror", "alternate")
+#: ``auto`` refuses mirror strokes that leave more than this share of a contour undrawn.
+MIRROR_OPEN = 0.15
+#: ``auto`` draws a hole narrower than this many hand separations one hand after the other.
+HOLE_HANDS = 2.0
+#: Knots per stroke of the trial assignments by which ``auto`` chooses.
+TRIAL_KNOTS = 64
 #: Mirror strokes stop this much farther apart than the separation [m], so that knots
 #: resampled along two slightly different halves (a mesh's facets) still keep it.
 SLACK = 1e-3
@@ -106,10 +120,13 @@ def assign(
     """Each hand's strokes over the contours (in order), and the assignment used.
 
     Args:
-        items: the contours, in drawing order.
+        items: the contours, in drawing order (the outer contour first).
         scene: the hands and the separation.
-        how: ``auto`` (``rotate``, else ``mirror``), ``rotate`` or ``mirror``; one hand always
-            traces each contour whole.
+        how: ``auto`` (chosen per contour, see the module's docstring), ``rotate``,
+            ``mirror`` or ``alternate``; one hand always traces each contour whole.
+
+    Returns:
+        Per hand its strokes, and the assignment (one name, or one per contour in order).
 
     Raises:
         DepictionError: more than two hands, or no assignment keeps the separation.
@@ -126,35 +143,82 @@ def assign(
         return (tuple(strokes),), "one hand traces each contour whole"
     if n != 2:
         raise DepictionError(f"tracing is planned for one or two hands; the robot has {n}")
-    tried = ("rotate", "mirror") if how == "auto" else (how,)
+    if how == "auto":
+        tried = [[_auto_way(c, scene) for c in items], ["alternate"] * len(items)]
+    else:
+        tried = [[how] * len(items)]
     why = ""
-    for way in tried:
+    for ways in tried:
         try:
-            hands = _assign_two(items, scene, way)
+            hands = _assign_two(items, scene, ways)
         except DepictionError as exc:
             why = str(exc)
             continue
-        return hands, way
-    raise DepictionError(f"no stroke assignment keeps the hands apart ({', '.join(tried)}): {why}")
+        return hands, ways[0] if len(set(ways)) == 1 else ", ".join(ways)
+    names = ", ".join(dict.fromkeys(w for ways in tried for w in ways))
+    raise DepictionError(f"no stroke assignment keeps the hands apart ({names}): {why}")
+
+
+def _auto_way(contour: Contour, scene: Scene) -> str:
+    """``auto``'s choice for one contour (see the module's docstring)."""
+    side, _ = in_plane(scene)
+    if contour.hole and np.ptp(contour.points @ side) < HOLE_HANDS * scene.separation:
+        return "alternate"
+    for way in ("rotate", "mirror"):
+        try:
+            a, b = _pair(contour, scene, way)
+        except DepictionError:
+            continue
+        pair = (
+            (resample_stroke(*a, TRIAL_KNOTS),),
+            (resample_stroke(*b, TRIAL_KNOTS),),
+        )
+        if _closest(pair) < scene.separation:
+            continue
+        drawn = sum(float(np.linalg.norm(np.diff(h[0], axis=0), axis=1).sum()) for h in (a, b))
+        if way == "rotate" or drawn >= (1.0 - MIRROR_OPEN) * contour.length:
+            return way
+    return "alternate"
+
+
+def _pair(
+    contour: Contour, scene: Scene, way: str
+) -> tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
+    """The two halves (first hand's side, other), oriented (and trimmed) for rotate or mirror."""
+    a, b = _halves(contour, scene)  # a: the first hand's side, top -> bottom or bottom -> top
+    if way == "mirror":
+        if a[0][0] @ scene.up < a[0][-1] @ scene.up:
+            a = (a[0][::-1], a[1][::-1])
+        b = (b[0][::-1], b[1][::-1]) if b[0][0] @ scene.up < b[0][-1] @ scene.up else b
+        a, b = _trim_mirror(a, b, scene.separation)
+    return a, b
 
 
 def _assign_two(
-    items: list[Contour], scene: Scene, way: str
+    items: list[Contour], scene: Scene, ways: list[str]
 ) -> tuple[tuple[Stroke, ...], tuple[Stroke, ...]]:
-    """Two hands' strokes, ``rotate`` or ``mirror``, checked against the separation."""
-    knots = split_knots(scene.knots, [c.length / 2 for c in items])
+    """Two hands' strokes, one way per contour, checked against the separation."""
+    for way in ways:
+        if way not in ASSIGNMENTS[1:]:
+            raise DepictionError(f"unknown assignment {way!r}; choose from {ASSIGNMENTS}")
+    strokes = [2 if w == "alternate" else 1 for w in ways]  # alternate: one hand, then the other
+    lengths = [c.length / 2 for c, m in zip(items, strokes, strict=True) for _ in range(m)]
+    knots = iter(split_knots(scene.knots, lengths))
     first = int(np.argmax(scene.sides))
     hands: list[list[Stroke]] = [[], []]
-    for c, k in zip(items, knots, strict=True):
-        a, b = _halves(c, scene)  # a: the first hand's side, top -> bottom or bottom -> top
-        if way == "mirror":
-            if a[0][0] @ scene.up < a[0][-1] @ scene.up:
-                a = (a[0][::-1], a[1][::-1])
-            b = (b[0][::-1], b[1][::-1]) if b[0][0] @ scene.up < b[0][-1] @ scene.up else b
-            a, b = _trim_mirror(a, b, scene.separation)
+    for c, way in zip(items, ways, strict=True):
+        ends = [h[-1].points[-1] for h in hands] if hands[0] else None
+        if way == "alternate":
+            k = (next(knots), next(knots))
+            both = alternate(c, items[0], _halves(c, scene), scene, k, ends, SLACK)
+            for h in (0, 1):
+                hands[h] += both[h]
+            continue
+        a, b = _pair(c, scene, way)
+        k = next(knots)
         sa, sb = resample_stroke(*a, k), resample_stroke(*b, k)
-        if hands[0]:  # start where the last stroke ended: maybe both reversed
-            ends = [hands[first][-1].points[-1], hands[1 - first][-1].points[-1]]
+        if ends is not None:  # start where the last stroke ended: maybe both reversed
+            ends = [ends[first], ends[1 - first]]
             keep = np.linalg.norm(ends[0] - sa.points[0]) + np.linalg.norm(ends[1] - sb.points[0])
             turn = np.linalg.norm(ends[0] - sa.points[-1]) + np.linalg.norm(ends[1] - sb.points[-1])
             if turn < keep:
@@ -166,7 +230,7 @@ def _assign_two(
     closest = _closest(out)
     if closest < scene.separation:
         raise DepictionError(
-            f"{way}: the hands come {closest * 1000:.0f} mm apart "
+            f"{', '.join(dict.fromkeys(ways))}: the hands come {closest * 1000:.0f} mm apart "
             f"(separation {scene.separation * 1000:.0f} mm)"
         )
     return out

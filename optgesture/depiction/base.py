@@ -10,8 +10,8 @@ from .strokes import Scene, Strokes
 class Technique(Protocol):
     """A depiction technique: from the object, the viewer and the hands to strokes.
 
-    ``hands`` is how two hands share a curve (``auto``, ``rotate``, ``mirror``); a technique
-    that places the hands itself ignores it.
+    ``hands`` is how two hands share a curve (``auto``, ``rotate``, ``mirror``,
+    ``alternate``); a technique that places the hands itself ignores it.
     """
 
     def __call__(self, scene: Scene, hands: str = "auto") -> Strokes:

@@ -66,7 +66,7 @@ def mold(scene: Scene, hands: str = "auto") -> Strokes:
     tried = [way, "mirror"] if way == "rotate" else [way]
     for attempt in tried:
         try:
-            rim_strokes = _assign_two([rim], dataclasses.replace(scene, knots=rim_knots), attempt)
+            rim_strokes = _assign_two([rim], dataclasses.replace(scene, knots=rim_knots), [attempt])
             break
         except DepictionError:
             if attempt == tried[-1]:

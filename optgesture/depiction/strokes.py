@@ -53,11 +53,14 @@ class Stroke:
     Attributes:
         points: (M, 3) positions along the curve, sampled by arc length [m].
         normals: (M, 3) unit outward normals (the palm's approach axis maps onto ``-normal``).
+        drawing: whether the hand draws; False for a hand that holds still out of the way
+            while another draws (every knot at its hold point).
 
     """
 
     points: np.ndarray
     normals: np.ndarray
+    drawing: bool = True
 
     @property
     def length(self) -> float:
@@ -96,14 +99,22 @@ class Strokes:
         return [sum(s.length for s in strokes) for strokes in self.hands]
 
     def to_samples(self) -> Samples:
-        """The targets as samples, knot-major: sample ``k * n + e`` is hand ``e``'s knot ``k``."""
+        """The targets as samples, knot-major: sample ``k * n + e`` is hand ``e``'s knot ``k``.
+
+        A holding hand's knots are samples too (they are reached), marked as not drawing.
+        """
         per_knot = list(zip(*self.hands, strict=True))  # stroke j of every hand
         points = np.concatenate([np.stack([s.points for s in js], 1) for js in per_knot])
         normals = np.concatenate([np.stack([s.normals for s in js], 1) for js in per_knot])
+        drawing = np.concatenate(
+            [np.tile([s.drawing for s in js], (len(js[0].points), 1)) for js in per_knot]
+        )
         mode = "outline" if self.mode == "outline" else "surface"
         view = self.view.copy() if mode == "outline" else None
         note = f"{self.technique}: {self.reason}"
-        return Samples(points.reshape(-1, 3), normals.reshape(-1, 3), mode, view, note)
+        return Samples(
+            points.reshape(-1, 3), normals.reshape(-1, 3), mode, view, note, drawing.ravel()
+        )
 
 
 #: A polyline vertex that turns by more than this is a corner: a knot is moved onto it [deg].

@@ -18,10 +18,12 @@ def trace(scene: Scene, hands: str = "auto") -> Strokes:
 
     Args:
         scene: the object, viewer and hands (object frame).
-        hands: how two hands share a contour: ``auto``, ``rotate`` or ``mirror``.
+        hands: how two hands share a contour: ``auto``, ``rotate``, ``mirror`` or
+            ``alternate``.
 
     Returns:
-        The strokes: per hand, one stroke per contour (outer first, then the holes).
+        The strokes: per hand, one stroke per contour (outer first, then the holes), two
+        for a contour drawn one hand after the other (``alternate``).
 
     Raises:
         DepictionError: a degenerate silhouette, or no assignment keeps the hands apart.

@@ -23,6 +23,9 @@ class Samples:
             ``None`` for surface samples.
         depiction: the strokes these targets come from: the technique and why (empty for
             plain samples, see :mod:`optgesture.depiction`).
+        drawing: (N,) bool, whether the hand draws at each sample (a stroke technique's hand
+            that holds still while the other draws does not), or ``None``: every sample is
+            drawn.
 
     """
 
@@ -31,6 +34,7 @@ class Samples:
     mode: SampleMode
     view_direction: np.ndarray | None = None
     depiction: str = ""
+    drawing: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         pts = np.asarray(self.points, dtype=float)
@@ -41,6 +45,19 @@ class Samples:
         nrm.setflags(write=False)
         object.__setattr__(self, "points", pts)
         object.__setattr__(self, "normals", nrm)
+        if self.drawing is not None:
+            drawing = np.array(self.drawing, dtype=bool)
+            if drawing.shape != (len(pts),):
+                raise ValueError(f"drawing {drawing.shape} must be ({len(pts)},)")
+            drawing.setflags(write=False)
+            object.__setattr__(self, "drawing", drawing)
+
+    def drawn(self, indices: np.ndarray) -> np.ndarray:
+        """Whether the hand draws at each of these samples (same shape as ``indices``)."""
+        idx = np.asarray(indices, dtype=int)
+        if self.drawing is None:
+            return np.ones(idx.shape, dtype=bool)
+        return self.drawing[idx]
 
     def __len__(self) -> int:
         return int(self.points.shape[0])

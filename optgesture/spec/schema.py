@@ -156,13 +156,17 @@ class DepictionSpec(_Strict):
         hands: how two hands share a traced contour: ``rotate`` (each hand takes the half
             on its side, both going the same way round, so the contour closes), ``mirror``
             (both from top to bottom, stopping where they would come closer than the hands'
-            separation), or ``auto`` (``rotate`` if it keeps the hands apart, else
-            ``mirror``). One hand traces each contour whole.
+            separation), ``alternate`` (one hand after the other: each draws the half on its
+            side while the other holds still beside the object, then they swap; the contour
+            closes, in twice the strokes), or ``auto`` (per contour: ``alternate`` for a hole
+            narrower than two separations, else ``rotate`` if it keeps the hands apart, else
+            ``mirror`` if it leaves at most 15% of the contour undrawn, else
+            ``alternate``). One hand traces each contour whole.
 
     """
 
     technique: Literal["trace", "enclose", "mold", "auto", "points", "outline"] | None = None
-    hands: Literal["auto", "rotate", "mirror"] = "auto"
+    hands: Literal["auto", "rotate", "mirror", "alternate"] = "auto"
 
     def resolved(self, mode: str) -> str:
         """The technique in force: the set one, else the one ``sampling.mode`` means."""
