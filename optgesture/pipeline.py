@@ -309,7 +309,15 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
             shape = shape_points(obj.mesh, obj.T_base_object, mode, audience.direction)
         metrics.update(
             legibility_metrics(
-                robot, audience, timed.times, timed.positions, plan.stroke, shape, obj, candidates
+                robot,
+                audience,
+                timed.times,
+                timed.positions,
+                plan.stroke,
+                shape,
+                obj,
+                candidates,
+                (target_times, samples.drawn(goals.indices)),
             )
         )
         metrics["dimensionless_jerk"] = trajectory_jerk(timed)

@@ -18,7 +18,9 @@ Format ``optgesture.trajectory`` version 2, one JSON object:
   ``controller`` and ``action`` (its ROS joint trajectory controller and FollowJointTrajectory
   action, from the robot config), and ``targets``: per goal
   ``tuple``, ``sample``, ``position`` [m], ``normal``, ``rotation`` (3x3 ``R_base_goal``),
-  ``time`` [s] at which it is reached
+  ``time`` [s] at which it is reached, ``drawing`` (whether the hand draws there: false where
+  it holds still while the other draws; the legibility reading takes a hand's path between
+  two consecutive targets as drawn when it draws at both)
 - ``object``: ``source``, ``size`` [m], ``T_base_object``, ``T_object_file`` (4x4),
   ``depiction`` (the stroke technique that drew the targets and why, or null)
 - ``spec``: the spec as resolved (every default filled in)
@@ -104,6 +106,7 @@ def to_dict(result: Result, path: str | Path | None = None) -> dict[str, Any]:
 
     r, g, tm = result.robot, result.goals, result.timed
     times = result.target_times
+    drawing = result.samples.drawn(g.indices)
     effectors = []
     for e, ee in enumerate(r.config.end_effectors):
         targets = [
@@ -114,6 +117,7 @@ def to_dict(result: Result, path: str | Path | None = None) -> dict[str, Any]:
                 "normal": g.normals[m, e],
                 "rotation": g.rotations[m, e],
                 "time": float(times[m]),
+                "drawing": bool(drawing[m, e]),
             }
             for m in range(g.n_tuples)
         ]

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from optgesture.legibility.candidates import Candidates
+from optgesture.legibility.drawn import drawn_mask
 from optgesture.legibility.fidelity import audience_fidelity, thin_rows
 from optgesture.legibility.reading import reading_metrics
 from optgesture.legibility.viewers import Audience
@@ -23,6 +24,7 @@ def legibility_metrics(
     shape: np.ndarray,
     obj=None,  # noqa: ANN001 - a PlacedObject (the pipeline's types import this module)
     candidates: Candidates | None = None,
+    drawing: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> dict[str, float | int | str]:
     """Shape fidelity, hand visibility, and how the stroke reads over the stroke.
 
@@ -36,6 +38,9 @@ def legibility_metrics(
         obj: the placed object; with ``candidates``, the figures of
             :func:`optgesture.legibility.reading.reading_metrics` are added.
         candidates: the shapes the stroke may read as.
+        drawing: the targets' times (M,) [s] and whether each hand draws at each (M, n): the
+            reading takes only the drawn pieces of the paths (:mod:`optgesture.legibility.drawn`);
+            None reads them whole.
 
     Returns:
         ``fidelity`` (combined; lower is better, see
@@ -64,7 +69,10 @@ def legibility_metrics(
         for i in range(len(audience.viewers)):
             out[f"visible_{name}_viewer_{i}"] = float(seen[i, e])
     if obj is not None and candidates is not None:
+        drawn = None if drawing is None else drawn_mask(t[inside][fid], *drawing)
         out.update(
-            reading_metrics(audience, hands, obj.mesh, obj.T_base_object, obj.size, candidates)
+            reading_metrics(
+                audience, hands, obj.mesh, obj.T_base_object, obj.size, candidates, drawn
+            )
         )
     return out

@@ -29,6 +29,7 @@ from optgesture.legibility.contour import (
     ring_length,
     viewer_contour,
 )
+from optgesture.legibility.drawn import drawn_pieces
 from optgesture.legibility.recognize import (
     Identification,
     cloud,
@@ -112,7 +113,8 @@ def viewer_reading(
 
     Args:
         viewer: the viewer.
-        paths: per hand, (T, 3) its positions over the stroke, base frame [m].
+        paths: the drawn paths (per hand, or its drawn pieces), each (T, 3) positions over
+            the stroke, base frame [m].
         obj_mesh: the traced object's mesh (object frame) [m].
         T_base_object: (4, 4) its pose.
         size: its largest extent [m] (the candidates are scaled to it).
@@ -155,6 +157,7 @@ def reading_metrics(
     T_base_object: np.ndarray,
     size: float,
     candidates: Candidates,
+    drawn: np.ndarray | None = None,
 ) -> dict[str, float | int | str]:
     """The boundary and identification figures, combined and per viewer.
 
@@ -165,6 +168,10 @@ def reading_metrics(
         T_base_object: (4, 4) its pose.
         size: its largest extent [m].
         candidates: the shapes it may read as.
+        drawn: (T, n) whether each hand draws at each sample
+            (:func:`optgesture.legibility.drawn.drawn_mask`): only the drawn pieces of the
+            paths are read (a hand holding still while the other draws is not); None reads
+            every sample.
 
     Returns:
         ``boundary_precision``, ``boundary_recall``, ``boundary_f`` [-],
@@ -175,7 +182,10 @@ def reading_metrics(
         object's contour, space-separated).
 
     """
-    paths = [hands[:, e] for e in range(hands.shape[1])]
+    if drawn is None:
+        paths = [hands[:, e] for e in range(hands.shape[1])]
+    else:
+        paths = [p for e in range(hands.shape[1]) for p in drawn_pieces(hands[:, e], drawn[:, e])]
     per = [
         viewer_reading(v, paths, obj_mesh, T_base_object, size, candidates)
         for v in audience.viewers
