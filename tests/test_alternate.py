@@ -72,7 +72,7 @@ def test_rotate_is_refused_for_nao_box():
         trace(_scene(_nao_box(), knots=8, separation=NAO_SEPARATION), "rotate")
 
 
-def test_torus_hole_is_drawn_one_hand_after_the_other_outside_the_ring():
+def test_torus_hole_is_drawn_by_one_hand_the_other_holding_outside_the_ring():
     mesh = _mesh("torus", rotation=(0, 90, 0), minor_ratio=0.3)
     strokes = trace(_scene(mesh, knots=40), "auto")
     assert strokes.reason.endswith("rotate, alternate")
@@ -83,14 +83,14 @@ def test_torus_hole_is_drawn_one_hand_after_the_other_outside_the_ring():
     circle = np.column_stack([np.zeros(400), np.cos(angle), np.sin(angle)])
     assert _drawn_share(strokes, 0.15 * circle, tol=0.005) > 0.99  # chords: 1-2 mm in
     assert _drawn_share(strokes, hole * circle, tol=0.005) > 0.99
-    for hand in strokes.hands:
-        outer, *inner = hand
-        assert outer.drawing
-        held = [s for s in inner if not s.drawing]
-        assert len(held) == 1 and len(inner) == 2
-        assert np.linalg.norm(held[0].points[:, 1:], axis=1).min() > 0.169  # 2 cm outside
-        (drawn,) = (s for s in inner if s.drawing)
-        assert np.linalg.norm(drawn.points[:, 1:], axis=1) == pytest.approx(hole, rel=0.01)
+    (a_outer, a_hole), (b_outer, b_hole) = strokes.hands
+    assert a_outer.drawing and b_outer.drawing  # both hands round the ring together
+    assert a_hole.drawing and not b_hole.drawing  # the first hand draws the opening whole
+    assert np.linalg.norm(a_hole.points[:, 1:], axis=1) == pytest.approx(hole, rel=0.01)
+    assert np.allclose(a_hole.points[0], a_hole.points[-1])  # closed
+    assert np.ptp(b_hole.points, axis=0).max() == 0.0  # the other holds still
+    assert np.linalg.norm(b_hole.points[0, 1:]) > 0.169  # 2 cm outside the ring
+    assert b_hole.points[0, 1] < 0  # on its own side
 
 
 @pytest.mark.parametrize("name", ["sphere", "box"])
@@ -111,3 +111,52 @@ def test_the_holding_knots_are_samples_marked_not_drawing():
     assert samples.drawing.sum() == len(samples) // 2  # one hand draws at each knot
     hand = np.arange(len(samples)) % 2  # knot-major: sample k * 2 + e is hand e's knot k
     assert samples.drawing[hand == 0].tolist() == [True] * 4 + [False] * 4
+
+
+def _solve(tmp_path, problem: str, extra: str = ""):
+    from optgesture import pipeline
+    from tests.utils import PROBLEMS, write_yaml
+
+    text = (PROBLEMS / f"{problem}.yaml").read_text(encoding="utf-8")
+    return pipeline.solve(write_yaml(tmp_path, text + "depiction: {technique: trace}\n" + extra))
+
+
+@pytest.fixture(scope="module")
+def torus(tmp_path_factory):
+    return _solve(tmp_path_factory.mktemp("torus"), "pr2_torus")
+
+
+def test_the_traced_torus_verifies_its_hole_drawn_one_hand_after_the_other(torus):
+    """Both hands in the opening at once: forearm against forearm (58 penetrating intervals,
+    degraded twice to a smaller torus, still 17: not verified). One hand after the other, the
+    other holding outside the ring, it verifies as written, every target within tolerance."""
+    assert torus.verified
+    assert not getattr(torus, "degradation", [])  # as written: 32 targets, 0.30 m
+    assert len(torus.samples) == 32
+    assert "rotate, alternate" in torus.samples.depiction
+    targets = torus.report.targets
+    assert all(t["position_error_mm"] <= t["tolerance_mm"] for t in targets)
+    assert torus.report.metrics["boundary_f"] >= 0.9
+    assert torus.report.metrics["boundary_recall"] >= 0.9
+
+
+def test_the_file_says_which_targets_are_drawn(torus):
+    from optgesture.io.trajectory import to_dict
+
+    doc = to_dict(torus)
+    flags = np.array([[t["drawing"] for t in ee["targets"]] for ee in doc["end_effectors"]]).T
+    positions = np.array([[t["position"] for t in ee["targets"]] for ee in doc["end_effectors"]])
+    centre = np.asarray(torus.obj.T_base_object)[:3, 3]
+    far = np.linalg.norm(positions.transpose(1, 0, 2) - centre, axis=-1) > 0.16  # off the ring
+    assert flags.tolist() == (~far).tolist()  # not drawing exactly where a hand holds
+    assert (~flags).any(axis=0).tolist() == [False, True]  # the right holds: the left draws
+    assert flags.any(axis=1).all()  # at every target some hand draws
+
+
+def test_nao_box_traced_closes_its_contour(tmp_path):
+    """Mirror strokes stopped at the separation left the top and bottom edges undrawn
+    (recall 0.50); one hand after the other, the contour closes."""
+    result = _solve(tmp_path, "nao_box_outline")
+    assert result.verified
+    assert result.samples.depiction.endswith("alternate")
+    assert result.report.metrics["boundary_recall"] >= 0.7

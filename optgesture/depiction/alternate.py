@@ -2,9 +2,11 @@
 
 For a contour too narrow for both hands at once (NAO's 76 mm box with a 70 mm separation:
 counter-rotating hands come within its 51 mm height, mirror hands stop short of its top
-and bottom edges), or a hole too small for both arms (a torus's opening), each hand draws
-the half of the contour on its own side while the other holds still out of the way, then
-they swap: two strokes per contour, the contour closed where the halves meet.
+and bottom edges), each hand draws the half of the contour on its own side while the other
+holds still out of the way, then they swap: two strokes, the contour closed where the halves
+meet. A hole too small for both arms (a torus's opening) is drawn whole by the first hand
+while the other holds outside the object: one stroke, no swap inside the opening (the
+PR2's forearm met the other gripper there).
 
 The idle hand holds at the height of the object's middle, beside the object's outline on its
 own side (at least :data:`CLEAR` outside it), and as far out as it takes to stay the
@@ -98,39 +100,29 @@ def hold_point(
     return q[best], normals[best % len(ring)]
 
 
-def alternate(
+def pieces(
     contour: Contour,
-    outline: Contour,
     halves: list[tuple[np.ndarray, np.ndarray]],
     scene: Scene,
-    knots: tuple[int, int],
     ends: list[np.ndarray] | None,
-    slack: float,
-) -> list[list[Stroke]]:
-    """The two hands' strokes of one contour: the first hand's half, then the other's.
+) -> list[tuple[np.ndarray, np.ndarray, int]]:
+    """What each hand draws of a contour, in order: polyline, normals and the hand (index).
 
-    Args:
-        contour: the contour drawn.
-        outline: the object's outer contour (the holds are outside it).
-        halves: the contour's halves, the first on the first hand's side (``[first, other]``
-            in hand order, see :func:`optgesture.depiction.assign._halves`).
-        scene: the hands and the separation.
-        knots: knots of the two strokes.
-        ends: where each hand (hand order) ended the previous stroke, or None.
-        slack: kept beyond the separation [m].
-
-    Returns:
-        Per hand (hand order), its two strokes: one drawn, one held.
-
-    Raises:
-        DepictionError: for a robot without a hand on each side of its sagittal plane.
-
+    An outer contour: the first hand's half, then the other's, starting where the first
+    did. A hole: the first hand draws it whole, round from the point nearest where it is
+    (from its top at the start), so that the other arm stays out of the opening.
     """
-    signs = np.sign(scene.sides)
-    if signs[0] * signs[1] >= 0:
-        raise DepictionError("alternate: the hands are not on either side of the sagittal plane")
     first = int(np.argmax(scene.sides))
-    order = [first, 1 - first]
+    if contour.hole:
+        p, n = contour.points, contour.normals
+        _, up = in_plane(scene)
+        at = (
+            int(np.argmax(p @ up))
+            if ends is None
+            else int(np.argmin(np.linalg.norm(p - ends[first], axis=1)))
+        )
+        index = (at + np.arange(len(p) + 1)) % len(p)
+        return [(p[index], n[index], first)]
     (pa, na), (pb, nb) = halves
     if ends is not None and np.linalg.norm(ends[first] - pa[-1]) < np.linalg.norm(
         ends[first] - pa[0]
@@ -138,11 +130,43 @@ def alternate(
         pa, na = pa[::-1], na[::-1]  # start the first half where the first hand is
     if np.linalg.norm(pb[-1] - pa[0]) < np.linalg.norm(pb[0] - pa[0]):
         pb, nb = pb[::-1], nb[::-1]  # the second half starts where the first one did
+    return [(pa, na, first), (pb, nb, 1 - first)]
+
+
+def alternate(
+    outline: Contour,
+    parts: list[tuple[np.ndarray, np.ndarray, int]],
+    scene: Scene,
+    knots: list[int],
+    ends: list[np.ndarray] | None,
+    slack: float,
+) -> list[list[Stroke]]:
+    """The two hands' strokes of one contour's parts, each drawn while the other hand holds.
+
+    Args:
+        outline: the object's outer contour (the holds are outside it).
+        parts: what each hand draws, in order (:func:`pieces`).
+        scene: the hands and the separation.
+        knots: knots of each part's stroke.
+        ends: where each hand (hand order) ended the previous stroke, or None.
+        slack: kept beyond the separation [m].
+
+    Returns:
+        Per hand (hand order), one stroke per part: drawn or held.
+
+    Raises:
+        DepictionError: for a robot without a hand on each side of its sagittal plane, or no
+            hold keeps the separation.
+
+    """
+    signs = np.sign(scene.sides)
+    if signs[0] * signs[1] >= 0:
+        raise DepictionError("alternate: the hands are not on either side of the sagittal plane")
     hands: list[list[Stroke]] = [[], []]
-    for (pts, nrm), k, drawer in zip(((pa, na), (pb, nb)), knots, order, strict=True):
+    for (pts, nrm, drawer), k in zip(parts, knots, strict=True):
         stroke = resample_stroke(pts, nrm, k)
         idle = 1 - drawer
-        seen = np.vstack([pts, stroke.points])  # the half, and the chords between its knots
+        seen = np.vstack([pts, stroke.points])  # the part, and the chords between its knots
         if hands[0]:
             way_in = (hands[idle][-1].points[-1], hands[drawer][-1].points[-1], stroke.points[0])
         elif ends is not None:

@@ -12,7 +12,7 @@ takes the half on its own side:
   closed to within the separation.
 - ``alternate``: one hand after the other (:mod:`optgesture.depiction.alternate`): each hand
   draws its half while the other holds still beside the object, then they swap; the contour
-  closes, in twice the strokes.
+  closes, in twice the strokes. A hole is drawn whole by one hand while the other holds.
 - ``auto``: per contour, ``alternate`` for a hole narrower than :data:`HOLE_HANDS`
   separations (both arms in a torus's opening collide), else ``rotate`` if it keeps the
   hands apart, else ``mirror`` if it leaves at most :data:`MIRROR_OPEN` of the contour
@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .alternate import alternate, in_plane
+from .alternate import alternate, in_plane, pieces
 from .contours import Contour
 from .strokes import DepictionError, Scene, Stroke, cut, resample_stroke
 
@@ -201,16 +201,22 @@ def _assign_two(
     for way in ways:
         if way not in ASSIGNMENTS[1:]:
             raise DepictionError(f"unknown assignment {way!r}; choose from {ASSIGNMENTS}")
-    strokes = [2 if w == "alternate" else 1 for w in ways]  # alternate: one hand, then the other
-    lengths = [c.length / 2 for c, m in zip(items, strokes, strict=True) for _ in range(m)]
+    lengths = []  # alternate: one hand, then the other (a hole: one hand, whole)
+    for c, w in zip(items, ways, strict=True):
+        lengths += (
+            [c.length]
+            if w == "alternate" and c.hole
+            else [c.length / 2] * (2 if w == "alternate" else 1)
+        )
     knots = iter(split_knots(scene.knots, lengths))
     first = int(np.argmax(scene.sides))
     hands: list[list[Stroke]] = [[], []]
     for c, way in zip(items, ways, strict=True):
         ends = [h[-1].points[-1] for h in hands] if hands[0] else None
         if way == "alternate":
-            k = (next(knots), next(knots))
-            both = alternate(c, items[0], _halves(c, scene), scene, k, ends, SLACK)
+            parts = pieces(c, _halves(c, scene), scene, ends)
+            k = [next(knots) for _ in parts]
+            both = alternate(items[0], parts, scene, k, ends, SLACK)
             for h in (0, 1):
                 hands[h] += both[h]
             continue
