@@ -153,10 +153,26 @@ def test_the_file_says_which_targets_are_drawn(torus):
     assert flags.any(axis=1).all()  # at every target some hand draws
 
 
-def test_nao_box_traced_closes_its_contour(tmp_path):
+@pytest.fixture(scope="module")
+def nao_box(tmp_path_factory):
+    return _solve(tmp_path_factory.mktemp("nao"), "nao_box_outline")
+
+
+def test_nao_box_traced_closes_its_contour(nao_box):
     """Mirror strokes stopped at the separation left the top and bottom edges undrawn
     (recall 0.50); one hand after the other, the contour closes."""
-    result = _solve(tmp_path, "nao_box_outline")
-    assert result.verified
-    assert result.samples.depiction.endswith("alternate")
-    assert result.report.metrics["boundary_recall"] >= 0.7
+    assert nao_box.verified
+    assert nao_box.samples.depiction.endswith("alternate")
+    targets = nao_box.report.targets
+    assert all(t["position_error_mm"] <= t["tolerance_mm"] for t in targets)
+    assert nao_box.report.metrics["boundary_recall"] >= 0.7
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="4 knots per half (16 targets, half of them holds): the cubic joint spline swings "
+    "9 mm past the box's vertical edges between the corner knots (F 0.71; pchip 1.00)",
+)
+def test_nao_box_traced_reads_as_its_outline(nao_box):
+    assert nao_box.report.metrics["boundary_f"] >= 0.85
+    assert nao_box.report.metrics["boundary_recall"] >= 0.9
