@@ -8,10 +8,11 @@ meet. A hole too small for both arms (a torus's opening) is drawn whole by the f
 while the other holds outside the object: one stroke, no swap inside the opening (the
 PR2's forearm met the other gripper there).
 
-The idle hand holds at the height of the object's middle, beside the object's outline on its
-own side (at least :data:`CLEAR` outside it), and as far out as it takes to stay the
-separation away from every point the other hand draws in that stroke. Its knots are targets
-like any (the hand must be there), marked as not drawing (:attr:`Stroke.drawing`).
+The idle hand holds outside the object's outline (by :data:`CLEAR` at least), on its own side
+of the object's middle, the separation away from every point the other hand draws meanwhile
+and from the other hand on the way there, as near the object's middle as that allows
+(:func:`hold_point`). Its knots are targets like any (the hand must be there), marked as not
+drawing (:attr:`Stroke.drawing`).
 """
 
 from __future__ import annotations
@@ -51,10 +52,9 @@ def hold_point(
 
     The candidates are the object's outline pushed out along its normals by :data:`CLEAR`
     and more (in steps of :data:`STEP`), on the hand's side of the object's middle by half
-    the separation at least; of those
-    the separation (and ``slack``) away from every drawn point, the one nearest the middle,
-    a point off the middle height counted as half again as far (beside the object rather
-    than over it, unless that is much nearer).
+    the separation at least. Of those the separation (and ``slack``) away from every drawn
+    point, the hold is the one nearest the middle, a point off the middle height counted as
+    half again as far (beside the object rather than over it, unless that is much nearer).
 
     Args:
         outline: the object's outer contour (the hold is outside it).
