@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from optgesture.depiction import ASSIGNMENTS, trace
+from optgesture.depiction.assign import together
 from optgesture.spec.schema import DepictionSpec
 from tests.test_trace import SEPARATION, _closest, _mesh, _scene
 
@@ -65,6 +66,14 @@ def test_nao_box_auto_closes_the_contour_one_hand_after_the_other():
         (held,) = (s for s in hand if not s.drawing)
         assert np.ptp(held.points, axis=0).max() == 0.0  # still
         assert np.abs(held.points[0, 1]) > 0.038  # beside the box, not over it
+
+
+def test_together_counts_only_what_both_hands_draw_at_once():
+    scene = _scene(_nao_box(), knots=8, separation=NAO_SEPARATION)
+    mirror, alternate = trace(scene, "mirror"), trace(scene, "alternate")
+    assert together(mirror.hands) == pytest.approx(sum(mirror.lengths()))
+    assert together(alternate.hands) == 0.0  # never both at once
+    assert sum(alternate.lengths()) == pytest.approx(2 * (0.076 + 0.076 * 0.667), rel=0.01)
 
 
 def test_rotate_is_refused_for_nao_box():

@@ -242,6 +242,17 @@ def _assign_two(
     return out
 
 
+def together(hands: tuple[tuple[Stroke, ...], ...]) -> float:
+    """The length the hands draw at the same time: strokes every hand draws, summed [m].
+
+    ``alternate`` closes any contour, one hand after the other; this is what the hands draw
+    together (rotate or mirror), so that a technique chooser can tell them apart.
+    """
+    return sum(
+        s.length for js in zip(*hands, strict=True) if all(x.drawing for x in js) for s in js
+    )
+
+
 def _closest(hands: tuple[tuple[Stroke, ...], ...], per_segment: int = 8) -> float:
     """Least distance between the two hands at and between their knots (linear) [m]."""
     path = [np.concatenate([s.points for s in strokes]) for strokes in hands]
