@@ -57,14 +57,24 @@ def test_auto_traces_what_the_hands_can_draw_and_says_why(mesh, hands, expected)
     strokes = auto(scene)
     assert strokes.technique == expected
     assert strokes.reason.startswith("auto: ") and why in strokes.reason
-    if expected == "enclose":  # what tracing would have drawn: independently, less than 90%
+    if expected == "enclose":  # together, the hands would draw less than 90% of the outline
+        with pytest.raises(DepictionError):
+            trace(scene, "rotate")
+        contour = contours(scene)[0].length
         try:
-            drawn = trace(scene)
+            drawn = sum(trace(scene, "mirror").lengths())
         except DepictionError:
-            return
-        contour = sum(c.length for c in contours(scene))
-        assert sum(drawn.lengths()) < 0.9 * contour
-        assert f"{sum(drawn.lengths()) / contour:.0%}" in why
+            drawn = 0.0
+        assert drawn < 0.9 * contour
+        assert f"only {drawn / contour:.0%} of its outline together" in why
+        alone = trace(scene, "alternate")  # one hand after the other closes it
+        assert sum(alone.lengths()) == pytest.approx(contour, rel=0.02)
+
+
+def test_auto_traces_a_ring_with_its_hole_one_hand_after_the_other():
+    scene = _scene(_mesh("torus", rotation=(0, 90, 0), minor_ratio=0.3), knots=16)
+    strokes = auto(scene)
+    assert strokes.technique == "trace" and "hole" in strokes.reason
 
 
 def test_enclose_holds_a_box_by_its_sides_not_its_top_edge():

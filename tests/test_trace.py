@@ -153,11 +153,20 @@ def test_pr2_ball_goals_trace_its_outline_in_order_and_apart(tmp_path):
     assert step.max() < 1.05 * step.mean()  # in order along the curve: even steps, no jumps
 
 
-def test_unset_technique_is_the_sampling_mode(tmp_path):
+def test_unset_technique_is_auto_unless_sampling_mode_names_a_baseline(tmp_path):
+    from .utils import PROBLEMS, check_spec, write_yaml
+
     unset = _spec(tmp_path)
+    assert np.array_equal(
+        unset.positions, _spec(tmp_path, "depiction: {technique: auto}\n").positions
+    )
+    text = (PROBLEMS / "pr2_ball.yaml").read_text(encoding="utf-8")
+    moded = check_spec(
+        write_yaml(tmp_path, text.replace("sampling:\n", "sampling:\n  mode: surface\n"))
+    )
     points = _spec(tmp_path, "depiction: {technique: points}\n")
-    assert np.array_equal(unset.positions, points.positions)
-    assert np.array_equal(unset.indices, points.indices)
+    assert np.array_equal(moded.positions, points.positions)  # the seed's samples
+    assert not np.allclose(unset.positions, points.positions)
 
 
 @pytest.mark.parametrize("hands", ["rotate", "mirror"])

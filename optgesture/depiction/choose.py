@@ -3,16 +3,18 @@
 People depicting an object mostly trace its outline, and show the size between two flat hands
 when the object is too small to draw. So ``auto`` traces whenever the hands can draw the
 silhouette: one hand always traces (it cannot hold an extent); two hands trace when an
-assignment (:mod:`optgesture.depiction.assign`) keeps them apart while they draw at least
-:data:`TRACE_COVERS` of the contours' length (a mirror pair that stops short of meeting at the
-top and bottom of a small object leaves the outline open). Otherwise both hands enclose the
-object, palms facing each other: a size gesture.
+assignment (:mod:`optgesture.depiction.assign`) lets them draw at least :data:`TRACE_COVERS`
+of the outer contour *together* (``rotate``, or ``mirror`` stopping short of meeting at the top
+and bottom), holes then drawn as ``assign`` sees fit (a ring's opening one hand after the
+other). An outer contour only ``alternate`` can close (one hand after the other: a small
+object) is enclosed instead, palms facing each other: a size gesture.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from .assign import assign, together
 from .contours import contours
 from .enclose import axes, enclose
 from .strokes import DepictionError, Scene, Strokes
@@ -31,10 +33,21 @@ def _shape(scene: Scene) -> str:
     return f"{width * 1000:.0f} x {height * 1000:.0f} mm seen, {depth * 1000:.0f} mm deep"
 
 
-def covered(strokes: Strokes, scene: Scene) -> float:
-    """The share of the silhouette's contours' length that the strokes draw (0..1)."""
-    total = sum(c.length for c in contours(scene))
-    return min(1.0, sum(strokes.lengths()) / max(total, 1e-300))
+def together_share(scene: Scene, hands: str = "auto") -> float:
+    """The share of the outer contour the hands draw at the same time (0..1; 0: they cannot).
+
+    ``alternate`` (one hand after the other) closes any contour, so it is what the hands draw
+    *together* (``rotate`` or ``mirror``) that says whether the object is wide enough to trace.
+    """
+    outer = contours(scene)[0]
+    best = 0.0
+    for way in ("rotate", "mirror") if hands == "auto" else (hands,):
+        try:
+            strokes, _ = assign([outer], scene, way)
+        except DepictionError:
+            continue
+        best = max(best, together(strokes) / max(outer.length, 1e-300))
+    return min(1.0, best)
 
 
 def decide(scene: Scene, hands: str = "auto") -> tuple[Strokes, str]:
@@ -47,19 +60,15 @@ def decide(scene: Scene, hands: str = "auto") -> tuple[Strokes, str]:
     shape = _shape(scene)
     if scene.n_hands == 1:
         return trace(scene, hands), f"{shape}; one hand: it traces the outline"
-    try:
-        drawn = trace(scene, hands)
-    except DepictionError as exc:
-        share, why = 0.0, str(exc)
-    else:
-        share = covered(drawn, scene)
-        if share >= TRACE_COVERS:
-            return drawn, f"{shape}; the hands trace {share:.0%} of its outline"
-        why = f"the hands could trace only {share:.0%} of its outline"
+    if hands == "alternate":
+        return trace(scene, hands), f"{shape}; depiction.hands alternate: the hands trace it"
+    share = together_share(scene, hands)
+    if share >= TRACE_COVERS:
+        return trace(scene, hands), f"{shape}; the hands trace {share:.0%} of its outline together"
     strokes = enclose(scene, hands)
     return strokes, (
-        f"{shape}; {why} (less than {TRACE_COVERS:.0%}, hands {scene.separation * 1000:.0f} mm "
-        "apart at least): they show its size"
+        f"{shape}; the hands can trace only {share:.0%} of its outline together (less than "
+        f"{TRACE_COVERS:.0%}, {scene.separation * 1000:.0f} mm apart at least): they show its size"
     )
 
 
