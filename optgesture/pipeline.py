@@ -277,7 +277,9 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
             robot.nv,
         )
         initial = None
-    path, timed, report = solve_with_retries(loaded, robot, goals, step, image, sight, initial)
+    path, timed, report = solve_with_retries(
+        loaded, robot, goals, step, image, sight, initial, samples.stops
+    )
     target_times = timed.knot_times[path.knot_of_tuple]
     with stage("legibility"):  # the schedule: what is said when
         plan = schedule(

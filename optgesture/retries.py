@@ -23,7 +23,7 @@ from optgesture.spec import LoadedSpec
 from optgesture.spec.schema import OptimizationSpec
 from optgesture.stopwatch import stage
 from optgesture.timing import TimedPath, retime
-from optgesture.timing.phases import with_phases
+from optgesture.timing.phases import stopping, with_phases
 from optgesture.verify import Report, verify
 
 log = logging.getLogger(__name__)
@@ -40,6 +40,7 @@ def solve_with_retries(
     image: ImageTerm | None = None,
     sight: Callable[[np.ndarray], tuple[dict, float]] | None = None,
     initial: np.ndarray | None = None,
+    stops: tuple[int, ...] = (),
 ) -> tuple[JointPath, TimedPath, Report]:
     """Optimize, retime, verify; re-solve while what failed between knots can be tightened.
 
@@ -51,7 +52,8 @@ def solve_with_retries(
     attempt also constrains the separation half-way between knots. Every attempt is recorded
     in ``path.stats["attempts"]``. ``initial`` (K, nv) [rad], if given, is the first attempt's
     initial guess instead of ``optimization.warm_start`` (not with the sequential planner,
-    which holds the other arms at its initial guess).
+    which holds the other arms at its initial guess). ``stops`` are the tuples at which the
+    hands stop (a traced contour's corners, see :func:`optgesture.timing.phases.with_phases`).
     """
     opt = loaded.spec.optimization
     phases = loaded.spec.timing.phases
@@ -92,7 +94,7 @@ def solve_with_retries(
                         pairs=None if avoid else np.zeros(0, int),
                         extra=sight,
                     )
-        timed, report = _retime_and_verify(loaded, robot, goals, path, opt, image)
+        timed, report = _retime_and_verify(loaded, robot, goals, path, opt, image, stops)
         attempts.append(
             {
                 "separation_margin": opt.separation_margin,
@@ -135,11 +137,13 @@ def _retime_and_verify(
     path: JointPath,
     opt: OptimizationSpec,
     image: ImageTerm | None = None,
+    stops: tuple[int, ...] = (),
 ) -> tuple[TimedPath, Report]:
     s = loaded.spec
     v, a = robot.velocity_limits, robot.acceleration_limits
+    kt = path.knot_of_tuple
+    held = tuple(int(kt[m]) for m in stops)
     if s.timing.phases:
-        kt = path.knot_of_tuple
         timed, _ = with_phases(
             path.angles,
             int(kt[0]),
@@ -149,6 +153,11 @@ def _retime_and_verify(
             s.timing.duration,
             s.timing.rate,
             s.timing.interpolation,
+            held,
+        )
+    elif held:
+        timed = stopping(
+            path.angles, held, v, a, s.timing.duration, s.timing.rate, s.timing.interpolation
         )
     else:
         timed = retime(

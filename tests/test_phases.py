@@ -119,3 +119,25 @@ def test_a_still_joint_does_not_break_the_retiming():
     timed = retime(q, V, A, rate=200.0)
     assert np.allclose(timed.positions[[0, -1]], q, atol=1e-12)
     assert np.all(np.abs(timed.velocities) <= V * (1 + 1e-6))
+
+
+def test_the_stroke_stops_at_its_stops():
+    """The stroke's stops (a traced box's corners) are passed at rest, with or without the
+    preparation and retraction; a requested duration is shared among the pieces."""
+    from optgesture.timing.phases import stopping
+
+    rng = np.random.default_rng(3)
+    X = np.vstack([np.zeros(3), rng.normal(size=(6, 3)), np.zeros(3)])
+    timed, _ = with_phases(X, 1, 6, V, A, None, 200.0, stops=(3, 4))
+    through, _ = with_phases(X, 1, 6, V, A, None, 200.0)
+    assert np.abs(through.evaluate(through.knot_times[3], 1)).max() > 0.1  # it did not stop
+    for k in (3, 4):
+        assert np.allclose(timed.evaluate(timed.knot_times[k], 1), 0, atol=1e-6)
+    assert np.allclose(timed.evaluate(timed.knot_times), X, atol=1e-6)
+    stroke = X[1:7]
+    alone = stopping(stroke, (2,), V, A, 20.0, 200.0)
+    assert len(alone.knot_times) == len(stroke) and alone.knot_times[0] == 0.0
+    assert np.isclose(alone.duration, 20.0) and alone.duration_feasible
+    assert np.allclose(alone.evaluate(alone.knot_times), stroke, atol=1e-6)
+    assert np.allclose(alone.evaluate(alone.knot_times[2], 1), 0, atol=1e-6)
+    assert np.all(np.abs(alone.velocities) <= V * (1 + 1e-6))

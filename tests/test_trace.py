@@ -168,6 +168,14 @@ def test_box_outline_knots_land_on_its_corners(hands):
     for corner in half * [[1, 1], [1, -1], [-1, 1], [-1, -1]]:
         assert np.linalg.norm(knots - corner, axis=1).min() < 1e-9  # a knot on every corner
     assert np.abs(np.abs(knots) - half).min(axis=1).max() < 1e-9  # all on the edges
+    stops = strokes.stops()  # the hands stop on the corners, and only there
+    for hand in strokes.hands:
+        at = hand[0].points[list(hand[0].stops), 1:]
+        assert np.allclose(np.abs(at), half, atol=1e-9)
+        assert set(hand[0].stops) <= set(stops)
+    on_corner = np.all(np.isclose(np.abs(knots), half, atol=1e-9), axis=1)
+    assert on_corner.sum() == sum(len(h[0].stops) for h in strokes.hands) == 4
+    assert strokes.to_samples().stops == stops
 
 
 def test_the_samples_say_which_technique_auto_chose_and_why(tmp_path):

@@ -158,8 +158,7 @@ def _assign_two(
             keep = np.linalg.norm(ends[0] - sa.points[0]) + np.linalg.norm(ends[1] - sb.points[0])
             turn = np.linalg.norm(ends[0] - sa.points[-1]) + np.linalg.norm(ends[1] - sb.points[-1])
             if turn < keep:
-                sa = Stroke(sa.points[::-1].copy(), sa.normals[::-1].copy())
-                sb = Stroke(sb.points[::-1].copy(), sb.normals[::-1].copy())
+                sa, sb = sa.reversed(), sb.reversed()
         hands[first].append(sa)
         hands[1 - first].append(sb)
     out = (tuple(hands[0]), tuple(hands[1]))

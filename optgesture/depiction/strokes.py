@@ -56,11 +56,20 @@ class Stroke:
     Attributes:
         points: (M, 3) positions along the curve, sampled by arc length [m].
         normals: (M, 3) unit outward normals (the palm's approach axis maps onto ``-normal``).
+        stops: indices of the knots on the curve's corners: the hand stops there, so that
+            the path turns the corner instead of swinging past it.
 
     """
 
     points: np.ndarray
     normals: np.ndarray
+    stops: tuple[int, ...] = ()
+
+    def reversed(self) -> Stroke:
+        """The same stroke drawn the other way."""
+        last = len(self.points) - 1
+        stops = tuple(sorted(last - k for k in self.stops))
+        return Stroke(self.points[::-1].copy(), self.normals[::-1].copy(), stops)
 
     @property
     def length(self) -> float:
@@ -106,7 +115,18 @@ class Strokes:
         mode = "outline" if self.mode == "outline" else "surface"
         view = self.view.copy() if mode == "outline" else None
         note = f"{self.technique}: {self.reason}"
-        return Samples(points.reshape(-1, 3), normals.reshape(-1, 3), mode, view, note)
+        return Samples(
+            points.reshape(-1, 3), normals.reshape(-1, 3), mode, view, note, self.stops()
+        )
+
+    def stops(self) -> tuple[int, ...]:
+        """The knots (simultaneous targets, in order) at which some hand is on a corner."""
+        out: set[int] = set()
+        offset = 0
+        for js in zip(*self.hands, strict=True):
+            out.update(offset + k for s in js for k in s.stops)
+            offset += len(js[0].points)
+        return tuple(sorted(out))
 
 
 #: A polyline vertex that turns by more than this is a corner: a knot is moved onto it [deg].
@@ -123,7 +143,7 @@ def corners(points: np.ndarray) -> np.ndarray:
     return np.flatnonzero(turn) + 1
 
 
-def resample(points: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:
+def resample(points: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray, tuple[int, ...]]:
     """``count`` points evenly by arc length along an open polyline, both ends included.
 
     The knot nearest each corner (:func:`corners`) is moved onto it, so that a spline through
@@ -134,8 +154,9 @@ def resample(points: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:
         count: number of points (>= 2).
 
     Returns:
-        The points (count, 3) [m] and, for each, the index of the polyline segment it lies on
-        and its fraction along it, as one float array (count,) (``index + fraction``).
+        The points (count, 3) [m]; for each, the index of the polyline segment it lies on
+        and its fraction along it, as one float array (count,) (``index + fraction``); and
+        the indices of the points moved onto corners.
 
     """
     seg = np.linalg.norm(np.diff(points, axis=0), axis=1)
@@ -143,14 +164,16 @@ def resample(points: np.ndarray, count: int) -> tuple[np.ndarray, np.ndarray]:
     targets = np.linspace(0.0, cum[-1], count)
     moved = np.zeros(count, dtype=bool)
     moved[[0, -1]] = True
+    on_corner = []
     for corner in cum[corners(points)]:
         k = int(np.argmin(np.abs(targets - corner)))
         if not moved[k]:
             targets[k], moved[k] = corner, True
+            on_corner.append(k)
     idx = np.clip(np.searchsorted(cum, targets, side="right") - 1, 0, len(seg) - 1)
     frac = np.where(seg[idx] > 0, (targets - cum[idx]) / np.where(seg[idx] > 0, seg[idx], 1), 0.0)
     out = points[idx] + frac[:, None] * (points[idx + 1] - points[idx])
-    return out, idx + np.clip(frac, 0.0, 1.0)
+    return out, idx + np.clip(frac, 0.0, 1.0), tuple(sorted(on_corner))
 
 
 def cut(
@@ -172,10 +195,13 @@ def cut(
 
 
 def resample_stroke(points: np.ndarray, normals: np.ndarray, count: int) -> Stroke:
-    """A stroke of ``count`` knots evenly by arc length along a polyline with vertex normals."""
-    pts, where = resample(points, count)
+    """A stroke of ``count`` knots evenly by arc length along a polyline with vertex normals.
+
+    The knots moved onto the polyline's corners are the stroke's stops.
+    """
+    pts, where, stops = resample(points, count)
     i = np.minimum(where.astype(int), len(points) - 2)
     f = (where - i)[:, None]
     nrm = (1.0 - f) * normals[i] + f * normals[i + 1]
     nrm /= np.maximum(np.linalg.norm(nrm, axis=1, keepdims=True), 1e-12)
-    return Stroke(pts, nrm)
+    return Stroke(pts, nrm, stops)

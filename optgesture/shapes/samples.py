@@ -23,6 +23,8 @@ class Samples:
             ``None`` for surface samples.
         depiction: the strokes these targets come from: the technique and why (empty for
             plain samples, see :mod:`optgesture.depiction`).
+        stops: the strokes' knots (tuples, in order) on a corner, where the hands stop
+            (empty for plain samples).
 
     """
 
@@ -31,6 +33,7 @@ class Samples:
     mode: SampleMode
     view_direction: np.ndarray | None = None
     depiction: str = ""
+    stops: tuple[int, ...] = ()
 
     def __post_init__(self) -> None:
         pts = np.asarray(self.points, dtype=float)

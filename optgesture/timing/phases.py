@@ -14,6 +14,7 @@ target), stroke_end, relax (start of the retraction), end.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -105,13 +106,15 @@ def with_phases(
     duration: float | None,
     rate: float,
     interpolation: str = "cubic",
+    stops: tuple[int, ...] = (),
 ) -> tuple[TimedPath, tuple[float, float]]:
     """Preparation, stroke, retraction through ``knots``, sampled on one uniform grid.
 
     Each phase is retimed on its own, from rest to rest: the hands stop at the stroke's
-    start ("ready") and end ("relax"). A stroke that TOPP-RA cannot time in one piece (a path
-    that turns back, as a hammer's swing) is split at its turns (:func:`reversals`) and stops
-    there.
+    start ("ready") and end ("relax"), and at the stroke's ``stops`` (a traced box's corners:
+    a spline through a corner swings past it). A stroke that TOPP-RA cannot time in those
+    pieces (a path that turns back, as a hammer's swing) is also split at its turns
+    (:func:`reversals`) and stops there.
 
     Args:
         knots: (K, nv) every knot: the preparation's (from the rest posture), the
@@ -123,6 +126,7 @@ def with_phases(
         duration: the stroke's duration [s], or None (time-optimal).
         rate: output rate [Hz].
         interpolation: the stroke's interpolation (``cubic`` or ``pchip``).
+        stops: stroke knots (``first < k < last``) where the hands stop.
 
     Returns:
         The trajectory (``knot_times`` of every knot; ``minimal_duration``,
@@ -131,13 +135,44 @@ def with_phases(
 
     """
     args = (velocity_limits, acceleration_limits, duration, rate, interpolation)
+    held = sorted({int(k) for k in stops if first < k < last})
     try:
-        return _with_phases(knots, first, last, [], *args)
+        return _with_phases(knots, first, last, held, *args)
     except RetimingError:
-        turns = reversals(np.asarray(knots, float), first, last)
-        if not turns:
+        turns = sorted(set(held) | set(reversals(np.asarray(knots, float), first, last)))
+        if turns == held:
             raise
         return _with_phases(knots, first, last, turns, *args)
+
+
+def stopping(
+    knots: np.ndarray,
+    stops: tuple[int, ...],
+    velocity_limits: np.ndarray,
+    acceleration_limits: np.ndarray,
+    duration: float | None,
+    rate: float,
+    interpolation: str = "cubic",
+) -> TimedPath:
+    """A stroke alone (no preparation or retraction) through ``knots``, stopping at ``stops``.
+
+    As :func:`with_phases` with preparation and retraction of zero length: each piece between
+    stops is retimed from rest to rest, and a requested ``duration`` [s] is shared among them.
+    """
+    X = np.asarray(knots, float)
+    padded = np.vstack([X[:1], X, X[-1:]])  # stationary preparation and retraction
+    timed_path, _ = with_phases(
+        padded,
+        1,
+        len(X),
+        velocity_limits,
+        acceleration_limits,
+        duration,
+        rate,
+        interpolation,
+        tuple(int(k) + 1 for k in stops),
+    )
+    return dataclasses.replace(timed_path, knot_times=_frozen(timed_path.knot_times[1:-1]))
 
 
 def _with_phases(

@@ -1,0 +1,61 @@
+"""Bundled problems drawn with ``depiction.technique: trace``: each verifies, and the hands'
+paths stay on the contour the viewer judges them against.
+
+The path is recomputed from the written file (Pinocchio forward kinematics on its samples),
+projected into the viewer's image plane, and measured against the object's silhouette ring
+(shapely), independently of the planner's targets.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import yaml
+from shapely.geometry import Point, Polygon
+
+import optgesture
+from optgesture.io.trajectory import read_trajectory
+from optgesture.shapes.sampling import view_basis
+from optgesture.viz.objects import object_contour
+from optgesture.viz.plots import effector_paths
+
+from .utils import PROBLEMS, write_yaml
+
+
+def _traced(tmp_path: Path, name: str) -> tuple[optgesture.Result, dict]:
+    """The bundled problem ``name`` with trace, solved and read back from its written file."""
+    spec = yaml.safe_load((PROBLEMS / f"{name}.yaml").read_text(encoding="utf-8"))
+    spec["depiction"] = {"technique": "trace"}
+    spec["degradation"] = {"enabled": False}  # as given: a degraded success would hide a miss
+    result = optgesture.solve(write_yaml(tmp_path, yaml.safe_dump(spec), f"{name}.yaml"))
+    path = tmp_path / "trajectory.json"
+    optgesture.write_trajectory(result, path)
+    return result, read_trajectory(path)
+
+
+def _outside_mm(doc: dict) -> float:
+    """How far outside the silhouette's outer ring the hands go during the stroke [mm]."""
+    view = np.asarray(doc["spec"]["sampling"].get("view_direction", (1.0, 0.0, 0.0)), float)
+    centre = np.asarray(doc["object"]["T_base_object"], float)[:3, 3]
+    basis = view_basis(view)
+    ring = Polygon(object_contour(doc, basis, centre)[0])
+    t = np.asarray(doc["times"])
+    start, end = doc["timing"]["stroke"]
+    on = (t >= start - 1e-9) & (t <= end + 1e-9)
+    worst = 0.0
+    for path in effector_paths(doc, max_samples=len(t)):
+        for xy in (path[on] - centre) @ basis[:2].T:
+            p = Point(xy)
+            if not ring.contains(p):
+                worst = max(worst, ring.exterior.distance(p))
+    return 1e3 * worst
+
+
+def test_box_outline_corners_are_turned_not_overshot(tmp_path):
+    """The hands stop on the box's corners: the path stays within 2 mm outside the outline
+    (it swung 5.8 mm past each corner through the corner knots without the stops)."""
+    result, doc = _traced(tmp_path, "pr2_box_outline")
+    assert doc["verified"], [c.detail for c in result.report.failures]
+    assert result.samples.stops  # the corners are stops
+    assert _outside_mm(doc) < 2.0
