@@ -30,6 +30,9 @@ log = logging.getLogger(__name__)
 
 
 MAX_ATTEMPTS = 3
+#: [m] the least distance a re-solve keeps the convex proxies apart when their margin held a
+#: target off (iCub's hands, whose hulls take in the fingers, 100 mm apart on its 0.10 m ball)
+MIN_COLLISION_DISTANCE = 0.005
 
 
 def solve_with_retries(
@@ -49,7 +52,10 @@ def solve_with_retries(
     joint past its limit, between knots, the NLP is re-solved from the previous solution with
     the matching margin widened (a parameter or a bound: the same NLP, no rebuild): the
     separation margin doubled, the limit margin grown by twice the overshoot. The third
-    attempt also constrains the separation half-way between knots. Every attempt is recorded
+    attempt also constrains the separation half-way between knots. A free target missed after
+    the collision avoidance moved the knots (and no collision found) is re-solved with the
+    convex proxies' distance a third (at least ``MIN_COLLISION_DISTANCE``): the proxies are
+    hulls around the meshes, which the verification checks. Every attempt is recorded
     in ``path.stats["attempts"]``. ``initial`` (K, nv) [rad], if given, is the first attempt's
     initial guess instead of ``optimization.warm_start`` (not with the sequential planner,
     which holds the other arms at its initial guess). ``stops`` are the tuples at which the
@@ -99,6 +105,7 @@ def solve_with_retries(
             {
                 "separation_margin": opt.separation_margin,
                 "limit_margin": opt.limit_margin,
+                "collision_distance": opt.collision_distance,
                 "midpoints": midpoints,
                 "iterations": path.stats["iterations"],
                 "warm_start": path.stats.get("warm_start"),
@@ -114,6 +121,13 @@ def solve_with_retries(
         if "position_limits" in failed:
             overshoot = -failed["position_limits"].value
             update["limit_margin"] = min(opt.limit_margin + 2 * overshoot + 0.01, 0.5)
+        if (
+            "position_tracking" in failed
+            and "collisions" not in failed
+            and path.stats.get("collision_iterations", 0) > 0
+            and opt.collision_distance > MIN_COLLISION_DISTANCE
+        ):  # the convex proxies' margin held a target off; the meshes judge the collisions
+            update["collision_distance"] = max(opt.collision_distance / 3, MIN_COLLISION_DISTANCE)
         if not update or attempt == MAX_ATTEMPTS:
             break
         log.info(

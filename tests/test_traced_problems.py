@@ -11,6 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 import yaml
 from shapely.geometry import Point, Polygon
 
@@ -20,7 +21,7 @@ from optgesture.shapes.sampling import view_basis
 from optgesture.viz.objects import object_contour
 from optgesture.viz.plots import effector_paths
 
-from .utils import PROBLEMS, write_yaml
+from .utils import PROBLEMS, needs_icub, write_yaml
 
 
 def _traced(tmp_path: Path, name: str) -> tuple[optgesture.Result, dict]:
@@ -59,3 +60,17 @@ def test_box_outline_corners_are_turned_not_overshot(tmp_path):
     assert doc["verified"], [c.detail for c in result.report.failures]
     assert result.samples.stops  # the corners are stops
     assert _outside_mm(doc) < 2.0
+
+
+@needs_icub
+def test_icub_ball_traced_reaches_its_first_target(tmp_path):
+    """iCub's hands (hulls that take in the fingers) 100 mm apart across the 0.10 m ball: the
+    proxies' 15 mm margin held the left hand's first target 10.2 mm off; the re-solve keeps
+    them 5 mm apart, and the meshes still do not touch."""
+    result, doc = _traced(tmp_path, "icub_ball")
+    assert doc["verified"], [c.detail for c in result.report.failures]
+    attempts = doc["solver"]["attempts"]
+    assert attempts[0]["failed"] == ["position_tracking"]
+    assert attempts[-1]["collision_distance"] == pytest.approx(0.005)
+    worst = max(t["position_error_mm"] for t in doc["verification"]["targets"])
+    assert worst < 5.0
