@@ -24,9 +24,11 @@ from optgesture.viz.plots import effector_paths
 from .utils import PROBLEMS, needs_icub, write_yaml
 
 
-def _traced(tmp_path: Path, name: str) -> tuple[optgesture.Result, dict]:
+def _traced(tmp_path: Path, name: str, **changes: dict) -> tuple[optgesture.Result, dict]:
     """The bundled problem ``name`` with trace, solved and read back from its written file."""
     spec = yaml.safe_load((PROBLEMS / f"{name}.yaml").read_text(encoding="utf-8"))
+    for key, values in changes.items():
+        spec[key].update(values)
     spec["depiction"] = {"technique": "trace"}
     spec["degradation"] = {"enabled": False}  # as given: a degraded success would hide a miss
     result = optgesture.solve(write_yaml(tmp_path, yaml.safe_dump(spec), f"{name}.yaml"))
@@ -35,8 +37,11 @@ def _traced(tmp_path: Path, name: str) -> tuple[optgesture.Result, dict]:
     return result, read_trajectory(path)
 
 
-def _outside_mm(doc: dict) -> float:
-    """How far outside the silhouette's outer ring the hands go during the stroke [mm]."""
+def _outside_mm(doc: dict, inside: bool = False) -> float:
+    """How far outside the silhouette's outer ring the hands go during the stroke [mm].
+
+    ``inside``: how far from the ring on either side.
+    """
     view = np.asarray(doc["spec"]["sampling"].get("view_direction", (1.0, 0.0, 0.0)), float)
     centre = np.asarray(doc["object"]["T_base_object"], float)[:3, 3]
     basis = view_basis(view)
@@ -48,7 +53,7 @@ def _outside_mm(doc: dict) -> float:
     for path in effector_paths(doc, max_samples=len(t)):
         for xy in (path[on] - centre) @ basis[:2].T:
             p = Point(xy)
-            if not ring.contains(p):
+            if inside or not ring.contains(p):
                 worst = max(worst, ring.exterior.distance(p))
     return 1e3 * worst
 
@@ -74,3 +79,22 @@ def test_icub_ball_traced_reaches_its_first_target(tmp_path):
     assert attempts[-1]["collision_distance"] == pytest.approx(0.005)
     worst = max(t["position_error_mm"] for t in doc["verification"]["targets"])
     assert worst < 5.0
+
+
+def test_box_close_with_its_corners_only_keeps_the_hands_on_the_box(tmp_path):
+    """pr2_box_close as its degradation left it (8 targets, a 154 mm box): with knots on the
+    corners and edge midpoints only, the hands swung in loops up to 62 mm off the box between
+    them ("a pair of ears"); stopping on the corners, they stay within 5 mm of it."""
+    _, doc = _traced(tmp_path, "pr2_box_close", sampling={"n": 8}, object={"size": 0.154})
+    assert _outside_mm(doc, inside=True) < 5.0
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="the bottom edge's knot, 4 cm in front of the PR2's base, wants the palm up: the "
+    "avoidance from rest leaves the left forearm 22 mm inside the base's hull",
+)
+def test_pr2_box_close_traced_keeps_the_forearms_off_the_base(tmp_path):
+    """The box close to the PR2, traced as given: the forearms must keep off the base."""
+    result, doc = _traced(tmp_path, "pr2_box_close")
+    assert doc["verified"], [c.detail for c in result.report.failures]
