@@ -165,11 +165,13 @@ def test_baxter_with_gravity_on_its_s1_motors_gestures_closer(tmp_path):
 
 @needs_icub
 def test_a_degraded_spec_its_technique_cannot_draw_ends_degrading():
-    """iCub's 0.10 m ball traced: 16 targets miss by 10 mm, 8 too, and the next step (a smaller
-    ball) is narrower than the hands' separation allows: the solve ends unverified with the
-    attempt before it, not with a spec error on a spec that validates."""
+    """iCub's 0.10 m ball traced, within 0.5 mm: 16 targets miss (by 1 mm, after the re-solve
+    with the hands' hulls closer), 8 too, and the next step (a smaller ball) is narrower than
+    the hands' separation allows: the solve ends unverified with the attempt before it, not
+    with a spec error on a spec that validates."""
     raw = yaml.safe_load((PROBLEMS / "icub_ball.yaml").read_text())
     raw["depiction"] = {"technique": "trace"}
+    raw["verify"]["position_mm"] = 0.5  # traced as given, it verifies
     res = optgesture.solve(raw)
     assert not res.verified
     assert [c.name for c in res.report.failures] == ["position_tracking"]
