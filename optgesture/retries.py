@@ -3,7 +3,9 @@
 The optimizer constrains the knots; the path between them can swing a little further. When
 the dense verification finds the hands too close, or a joint past its limit, between knots,
 the NLP is re-solved from the previous solution with the matching margin widened (a parameter
-or a bound: the same NLP, no rebuild). Every attempt is recorded in ``path.stats["attempts"]``.
+or a bound: the same NLP, no rebuild); when the collision avoidance held a target off, with
+the convex proxies closer (the meshes are verified). Every attempt is recorded in
+``path.stats["attempts"]``.
 """
 
 from __future__ import annotations
