@@ -3,7 +3,9 @@
 The optimizer constrains the knots; the path between them can swing a little further. When
 the dense verification finds the hands too close, or a joint past its limit, between knots,
 the NLP is re-solved from the previous solution with the matching margin widened (a parameter
-or a bound: the same NLP, no rebuild). Every attempt is recorded in ``path.stats["attempts"]``.
+or a bound: the same NLP, no rebuild); when the collision avoidance held a target off, with
+the convex proxies closer (the meshes are verified). Every attempt is recorded in
+``path.stats["attempts"]``.
 """
 
 from __future__ import annotations
@@ -23,13 +25,16 @@ from optgesture.spec import LoadedSpec
 from optgesture.spec.schema import OptimizationSpec
 from optgesture.stopwatch import stage
 from optgesture.timing import TimedPath, retime
-from optgesture.timing.phases import with_phases
-from optgesture.verify import Report, verify
+from optgesture.timing.phases import stopping, with_phases
+from optgesture.verify import Report, verify, verify_collisions
 
 log = logging.getLogger(__name__)
 
 
 MAX_ATTEMPTS = 3
+#: [m] the least distance a re-solve keeps the convex proxies apart when their margin held a
+#: target off (iCub's hands, whose hulls take in the fingers, 100 mm apart on its 0.10 m ball)
+MIN_COLLISION_DISTANCE = 0.005
 
 
 def solve_with_retries(
@@ -40,6 +45,7 @@ def solve_with_retries(
     image: ImageTerm | None = None,
     sight: Callable[[np.ndarray], tuple[dict, float]] | None = None,
     initial: np.ndarray | None = None,
+    stops: tuple[int, ...] = (),
 ) -> tuple[JointPath, TimedPath, Report]:
     """Optimize, retime, verify; re-solve while what failed between knots can be tightened.
 
@@ -48,10 +54,14 @@ def solve_with_retries(
     joint past its limit, between knots, the NLP is re-solved from the previous solution with
     the matching margin widened (a parameter or a bound: the same NLP, no rebuild): the
     separation margin doubled, the limit margin grown by twice the overshoot. The third
-    attempt also constrains the separation half-way between knots. Every attempt is recorded
+    attempt also constrains the separation half-way between knots. A free target missed after
+    the collision avoidance moved the knots (and no collision found) is re-solved with the
+    convex proxies' distance a third (at least ``MIN_COLLISION_DISTANCE``): the proxies are
+    hulls around the meshes, which the verification checks. Every attempt is recorded
     in ``path.stats["attempts"]``. ``initial`` (K, nv) [rad], if given, is the first attempt's
     initial guess instead of ``optimization.warm_start`` (not with the sequential planner,
-    which holds the other arms at its initial guess).
+    which holds the other arms at its initial guess). ``stops`` are the tuples at which the
+    hands stop (a traced contour's corners, see :func:`optgesture.timing.phases.with_phases`).
     """
     opt = loaded.spec.optimization
     phases = loaded.spec.timing.phases
@@ -92,11 +102,12 @@ def solve_with_retries(
                         pairs=None if avoid else np.zeros(0, int),
                         extra=sight,
                     )
-        timed, report = _retime_and_verify(loaded, robot, goals, path, opt, image)
+        timed, report = _retime_and_verify(loaded, robot, goals, path, opt, image, stops)
         attempts.append(
             {
                 "separation_margin": opt.separation_margin,
                 "limit_margin": opt.limit_margin,
+                "collision_distance": opt.collision_distance,
                 "midpoints": midpoints,
                 "iterations": path.stats["iterations"],
                 "warm_start": path.stats.get("warm_start"),
@@ -112,6 +123,13 @@ def solve_with_retries(
         if "position_limits" in failed:
             overshoot = -failed["position_limits"].value
             update["limit_margin"] = min(opt.limit_margin + 2 * overshoot + 0.01, 0.5)
+        if (
+            "position_tracking" in failed
+            and "collisions" not in failed
+            and path.stats.get("collision_iterations", 0) > 0
+            and opt.collision_distance > MIN_COLLISION_DISTANCE
+        ):  # the convex proxies' margin held a target off; the meshes judge the collisions
+            update["collision_distance"] = max(opt.collision_distance / 3, MIN_COLLISION_DISTANCE)
         if not update or attempt == MAX_ATTEMPTS:
             break
         log.info(
@@ -122,6 +140,11 @@ def solve_with_retries(
         )
         opt = opt.model_copy(update=update)
         previous = path.angles
+    if stops and loaded.spec.verify.collisions != "off":
+        with stage("collisions"):
+            timed, report = _unless_stops_collide(
+                loaded, robot, goals, path, opt, image, timed, report
+            )
     path.stats["attempts"] = attempts
     path.stats["total_iterations"] = sum(a["iterations"] for a in attempts)
     path.stats["total_solve_time"] = sum(a["solve_time"] for a in attempts)
@@ -135,11 +158,13 @@ def _retime_and_verify(
     path: JointPath,
     opt: OptimizationSpec,
     image: ImageTerm | None = None,
+    stops: tuple[int, ...] = (),
 ) -> tuple[TimedPath, Report]:
     s = loaded.spec
     v, a = robot.velocity_limits, robot.acceleration_limits
+    kt = path.knot_of_tuple
+    held = tuple(int(kt[m]) for m in stops)
     if s.timing.phases:
-        kt = path.knot_of_tuple
         timed, _ = with_phases(
             path.angles,
             int(kt[0]),
@@ -149,6 +174,11 @@ def _retime_and_verify(
             s.timing.duration,
             s.timing.rate,
             s.timing.interpolation,
+            held,
+        )
+    elif held:
+        timed = stopping(
+            path.angles, held, v, a, s.timing.duration, s.timing.rate, s.timing.interpolation
         )
     else:
         timed = retime(
@@ -177,3 +207,36 @@ def _retime_and_verify(
         image_projectors=image.goal_projectors if image is not None and image.weight else None,
     )
     return timed, report
+
+
+def _unless_stops_collide(
+    loaded: LoadedSpec,
+    robot: Robot,
+    goals: GoalSet,
+    path: JointPath,
+    opt: OptimizationSpec,
+    image: ImageTerm | None,
+    timed: TimedPath,
+    report: Report,
+) -> tuple[TimedPath, Report]:
+    """The stroke timed with its corner stops, unless they collide and the one-piece path not.
+
+    Each piece between corner stops is a spline of its own, a little off the path that the
+    collision avoidance kept clear; when the pieces collide (NAO's hands, one after the other
+    at a small box), the path is timed in one piece, as the avoidance saw it.
+    """
+    v = loaded.spec.verify
+    check, _ = verify_collisions(
+        robot, timed.times, timed.positions, v.collisions, v.collision_rate
+    )
+    if check.passed:
+        return timed, report
+    smooth, smooth_report = _retime_and_verify(loaded, robot, goals, path, opt, image)
+    again, _ = verify_collisions(
+        robot, smooth.times, smooth.positions, v.collisions, v.collision_rate
+    )
+    if not again.passed:
+        return timed, report
+    log.info("%s: the corner stops' pieces collide; the stroke is timed without them", loaded.name)
+    path.stats["corner_stops_dropped"] = True
+    return smooth, smooth_report

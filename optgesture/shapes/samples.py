@@ -26,6 +26,8 @@ class Samples:
         drawing: (N,) bool, whether the hand draws at each sample (a stroke technique's hand
             that holds still while the other draws does not), or ``None``: every sample is
             drawn.
+        stops: the strokes' knots (tuples, in order) on a corner, where the hands stop
+            (empty for plain samples).
 
     """
 
@@ -35,6 +37,7 @@ class Samples:
     view_direction: np.ndarray | None = None
     depiction: str = ""
     drawing: np.ndarray | None = None
+    stops: tuple[int, ...] = ()
 
     def __post_init__(self) -> None:
         pts = np.asarray(self.points, dtype=float)
