@@ -24,6 +24,7 @@ from optgesture.legibility.fidelity import keyframe_path, shape_points
 from optgesture.legibility.metrics import legibility_metrics
 from optgesture.legibility.occlusion import sight_rows
 from optgesture.legibility.stages import audience_of, orient_object, resolve_view
+from optgesture.legibility.typical import Typical
 from optgesture.legibility.viewers import Audience
 from optgesture.optimize.solve import JointPath, knot_layout
 from optgesture.prepare import (
@@ -293,6 +294,8 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
         metrics.update(
             viewpoint_score=view.score, viewpoint_area=view.area, viewpoint_distinct=view.distinct
         )
+        if isinstance(view, Typical):  # a stroke technique's view: the shape it reads nearest
+            metrics["viewpoint_nearest"] = view.nearest
     checks = list(report.checks) + timing_checks(s.timing, plan, target_times, timed)
     if s.verify.collisions != "off":
         with stage("collisions"):

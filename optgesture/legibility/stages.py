@@ -13,7 +13,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from optgesture.depiction import STROKE_TECHNIQUES
 from optgesture.errors import SpecError
+from optgesture.legibility.typical import typical_view
 from optgesture.legibility.viewers import FRONT, Audience, make_audience
 from optgesture.legibility.viewpoint import View, best_view
 from optgesture.legibility.visibility import inside_robot
@@ -29,12 +31,20 @@ __all__ = ["audience_of", "orient_object", "resolve_view", "view_direction"]
 def orient_object(
     loaded: LoadedSpec, obj: PlacedObject, audience: Audience
 ) -> tuple[PlacedObject, View | None]:
-    """Turn the object's most identifiable view to the audience, unless the spec fixes it."""
+    """Turn the object's most identifiable view to the audience, unless the spec fixes it.
+
+    A stroke technique draws the silhouette only: its view is the one whose silhouette reads
+    as no other primitive (:func:`~optgesture.legibility.typical.typical_view`); the points
+    and the outline keep :func:`~optgesture.legibility.viewpoint.best_view`.
+    """
     s = loaded.spec
     fixed = s.object.rotation_deg is not None or s.object.keyframes is not None
     if fixed or s.legibility.viewpoint != "auto":
         return obj, None
-    view = best_view(obj.mesh, audience.direction, exclude=s.object.primitive)
+    search = (
+        typical_view if s.depiction.resolved(s.sampling.mode) in STROKE_TECHNIQUES else best_view
+    )
+    view = search(obj.mesh, audience.direction, exclude=s.object.primitive)
     T = obj.T_base_object.copy()
     T[:3, :3] = view.rotation @ T[:3, :3]
     return dataclasses.replace(obj, T_base_object=T), view
