@@ -53,6 +53,7 @@ TIE = 0.01  # [RMS radii] views this close to the best distance tie (the recogni
 SAME = 0.01  # [RMS radii] a primitive's view is dropped within this of its own floor to one kept
 READ = 0.06  # [RMS radii] a view reads as its own shape beyond this from any other's
 AXIS = np.cos(np.radians(3.0))  # a view within 3 degrees of an object axis is a principal one
+REVOLVED = ("sphere", "cylinder", "cone", "torus")  # primitives turned about their z axis
 STEP = 5  # the search's walks start at every 5th point: 7 starts of 32, as $P (sqrt(n))
 _CACHE: dict[tuple, Typical] = {}
 _FIXED: dict[tuple, tuple] = {}
@@ -129,7 +130,8 @@ def _references() -> dict[str, np.ndarray]:
     """Per primitive, (R, P, n, 2) template clouds of its silhouettes along the 13 directions.
 
     Seen as the typical view's candidates are (the default viewer's camera); a view whose
-    silhouette is one already kept is dropped (:func:`_same`: a sphere keeps one).
+    silhouette is one already kept is dropped (:func:`_same`: a sphere keeps one), and a solid
+    of revolution is seen once per angle to its axis (upright, it shows the same silhouette).
     """
     from optgesture.shapes import PRIMITIVES, make_primitive
 
@@ -138,7 +140,12 @@ def _references() -> dict[str, np.ndarray]:
     for name in PRIMITIVES:
         c = Candidate(name, make_primitive(name), True, True)
         kept: list[np.ndarray] = []
+        polar: set[float] = set()
         for d in _directions():
+            if name in REVOLVED:  # one silhouette per angle to the axis: skip its repeats
+                if round(abs(d[2]), 6) in polar:
+                    continue
+                polar.add(round(abs(d[2]), 6))
             unit, clouds = _seen(c, C @ _basis(d).T)
             if clouds is not None and not (
                 kept and _same(cloud(unit, closed=True), clouds, np.stack(kept))
