@@ -18,12 +18,13 @@ where the technique applies: ``trace`` and ``auto`` always, ``enclose`` where ``
 choose it (silhouette narrower than the hands trace apart), ``mold`` for round or 3D objects
 (sphere, cylinder, cone, torus, and the meshes in :data:`ROUND_MESHES`). Each row then adds the
 share of all targets within ``verify.position_mm`` and the solve's wall time, and the targets
-are given per technique, with the share of the targets within tolerance (>= 95%).
+are given per technique, with the share of the targets within tolerance (>= 95%). ``--spec``
+adds spec files to the problems (measured with ``--technique`` only).
 
 Usage::
 
     python benchmarks/legibility_targets.py [--meshes DIR] [--no-meshes] [--only NAME ...]
-        [--technique trace|enclose|mold|auto|all ...]
+        [--technique trace|enclose|mold|auto|all ...] [--spec FILE ...]
 
 One solve per gesture (about 10-20 s each on a shared 2-core machine). Exit code 0 whatever
 the figures.
@@ -89,10 +90,12 @@ def _applies(technique: str, loaded: Any, round_: bool) -> bool:
         return True  # measured: its row shows the error
 
 
-def technique_gestures(meshes: Path | None, techniques: list[str]) -> list[tuple]:
+def technique_gestures(
+    meshes: Path | None, techniques: list[str], extra: tuple[Path, ...] = ()
+) -> list[tuple]:
     """(name, technique, loaded spec) of every gesture measured with a stroke technique."""
     specs = []
-    for path in sorted((ROOT / "problems").glob("*.yaml")):
+    for path in [*sorted((ROOT / "problems").glob("*.yaml")), *extra]:
         data = yaml.safe_load(path.read_text())
         prim = data.get("object", {}).get("primitive")
         specs.append((path.stem, data, path.name, path.parent, prim in ROUND))
@@ -218,6 +221,13 @@ def main() -> None:
     ap.add_argument("--no-meshes", action="store_true", help="the bundled problems only")
     ap.add_argument("--only", nargs="*", default=None, help="gesture names to measure")
     ap.add_argument(
+        "--spec",
+        type=Path,
+        action="append",
+        default=[],
+        help="a spec file measured as the problems are, with --technique (repeatable)",
+    )
+    ap.add_argument(
         "--technique",
         action="append",
         choices=(*TECHNIQUES, "all"),
@@ -230,7 +240,11 @@ def main() -> None:
         meshes = args.meshes or (SHARED if SHARED.is_dir() else ROOT / "tests/data/objects")
     techniques = args.technique or []
     techniques = list(TECHNIQUES) if "all" in techniques else list(dict.fromkeys(techniques))
-    todo = technique_gestures(meshes, techniques) if techniques else gestures(meshes)
+    if args.spec and not techniques:
+        ap.error("--spec needs --technique")
+    todo = (
+        technique_gestures(meshes, techniques, tuple(args.spec)) if techniques else gestures(meshes)
+    )
     rows = []
     for name, mode, loaded in todo:
         if args.only and name not in args.only:
