@@ -404,8 +404,9 @@ class LegibilitySpec(_Strict):
             of sight clears the other links' convex proxies by 2 cm (linearized rows in the
             collision outer loop; joint planner only).
         viewpoint: ``auto``: without ``object.rotation_deg``, search the rotation whose view
-            is most identifiable for the audience (:mod:`optgesture.legibility.viewpoint`);
-            ``fixed``: unrotated.
+            is most identifiable for the audience (:mod:`optgesture.legibility.viewpoint`;
+            for a stroke technique, the view whose silhouette is most typical of the object,
+            :mod:`optgesture.legibility.typical`); ``fixed``: unrotated.
         distractors: more shapes the identification score may read the trace as: primitive
             names or mesh files (relative to the spec's folder), beside the primitives and the
             catalog's everyday meshes (:mod:`optgesture.legibility.candidates`).
