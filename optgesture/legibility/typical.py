@@ -51,7 +51,9 @@ __all__ = ["TIE", "Typical", "typical_view"]
 
 TIE = 0.01  # [RMS radii] views this close to the best distance tie (the recognizer's noise)
 SAME = 0.01  # [RMS radii] a primitive's view is dropped within this of its own floor to one kept
-READ = 0.06  # [RMS radii] a view reads as its own shape beyond this from any other's
+# [RMS radii] a view reads as its own shape beyond this from any other's: twice the floor (a
+# contour is 0.025-0.04 from its own shifted templates), above a drawn trace's 0.04-0.05
+READ = 0.06
 AXIS = np.cos(np.radians(3.0))  # a view within 3 degrees of an object axis is a principal one
 REVOLVED = ("sphere", "cylinder", "cone", "torus")  # primitives turned about their z axis
 STEP = 5  # the search's walks start at every 5th point: 7 starts of 32, as $P (sqrt(n))
@@ -65,11 +67,11 @@ class Typical(View):
     """The chosen view (:class:`View`), read by the recognizer.
 
     ``score`` is the recognizer's margin of the view's silhouette, read as a trace, against
-    the nearest other primitive [-]; ``distinct`` its $P distance to it [RMS radii];
+    the nearest other shape [-]; ``distinct`` its $P distance to it [RMS radii];
     ``area`` the silhouette's hull area over the largest candidate's [-].
 
     Attributes:
-        nearest: the other primitive the silhouette reads closest to.
+        nearest: the other primitive or catalog shape the silhouette reads closest to.
 
     """
 
@@ -217,10 +219,11 @@ def _fixed(mesh: trimesh.Trimesh, C: np.ndarray, exclude: str | None, digest: st
 def typical_view(mesh: trimesh.Trimesh, toward: np.ndarray, exclude: str | None = None) -> Typical:
     """The view whose silhouette is most typical of a mesh, turned towards a direction.
 
-    About 0.5 s for a new mesh (2.5 s for a torus, whose silhouettes are unions of
-    triangles), and 2.5 s once per process for the primitives' silhouettes; the 13 fixed
-    views' readings are kept per mesh (another direction costs one view's reading, about
-    30 ms) and the result per process for the last 64 meshes and directions.
+    The primitives' silhouettes take about 1.6 s once per process; a new mesh about 0.5 s
+    (2.5 s for a torus, whose silhouettes are unions of triangles); the 13 fixed views'
+    readings are kept per mesh, so another direction costs the unrotated view's reading and
+    the catalog's silhouettes from it (0.05-0.3 s). The result is kept per process for the
+    last 64 meshes and directions.
 
     Args:
         mesh: the object (object frame).
