@@ -7,16 +7,11 @@ object:
   size: 0.10                 # [m] diameter
   centre: [-0.28, 0.0, 0.12]  # [m] in front of the chest (iCub faces -x)
 sampling:
-  mode: surface
-  n: 16                      # 32 miss the 5 mm tolerance at the workspace's edge
-  seed: 0
+  n: 16
 optimization:
   phase_knots: 2             # the hands pass close in the retraction: more knots to keep them apart
   weights:
     position: 1.0e5
     orientation: 10.0
-goals:
-  grouping: separated        # no pair closer than the hands may come (mirror pairs on a
-                             # small object leave most targets out of the hands' reach)
 verify:
   position_mm: 5.0

@@ -1,6 +1,7 @@
-# A ring (torus, 30 cm across) facing the viewer, traced on its surface with both hands.
-# Without arm-arm collision avoidance the arms cross inside the ring (about 6 cm of overlap on
-# the meshes); with it they do not.
+# A ring (torus, 30 cm across) facing the viewer: both hands trace its outline together, then
+# one hand draws its opening while the other holds outside the ring (depiction.hands: auto).
+# Drawn with the point baseline (depiction.technique: points), the arms cross inside the ring
+# without arm-arm collision avoidance (about 6 cm of overlap on the meshes); with it they do not.
 name: pr2_torus
 robot: pr2
 object:
@@ -10,7 +11,6 @@ object:
   centre: [0.60, 0.0, 0.80]    # [m]
   rotation_deg: [0, 90, 0]     # [deg] the ring's axis points at the viewer
 sampling:
-  mode: surface
   n: 32
 verify:
   position_mm: 5.0
