@@ -223,3 +223,26 @@ def test_object_contour_of_a_torus_face_on_has_its_hole():
     radii = sorted(np.linalg.norm(r, axis=1).mean() for r in rings)
     assert radii[1] == pytest.approx(0.15, rel=0.02)
     assert len(object_contour(doc, view_basis([1.0, 0.0, 0.0]), np.zeros(3))) == 1
+
+
+def test_the_viewer_plot_leaves_a_holes_opening_unfilled():
+    import shapely
+
+    ring = shapely.Polygon(
+        [(-1, -1), (1, -1), (1, 1), (-1, 1)], [[(-0.5, -0.5), (-0.5, 0.5), (0.5, 0.5), (0.5, -0.5)]]
+    )
+    fig = Figure(figsize=(2, 2), dpi=50)
+    ax = fig.add_axes((0, 0, 1, 1))
+    ax.add_patch(plots._filled(ring, color="black"))
+    ax.set(xlim=(-2, 2), ylim=(-2, 2))
+    ax.axis("off")
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    img = np.asarray(canvas.buffer_rgba())[..., :3].mean(axis=2)  # 100 x 100 px, 25 px per unit
+
+    def at(x: float, y: float) -> float:
+        return float(img[int(50 - 25 * y), int(50 + 25 * x)])
+
+    assert at(0.0, 0.0) > 200  # the opening: white
+    assert at(0.75, 0.0) < 50 and at(0.0, -0.75) < 50  # the ring: black
+    assert at(1.5, 0.0) > 200

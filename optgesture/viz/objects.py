@@ -83,7 +83,8 @@ def object_silhouette(doc: dict[str, Any], basis: np.ndarray, origin: np.ndarray
         origin: base-frame point that maps to (0, 0) [m].
 
     Returns:
-        A shapely polygon, or None when the object cannot be rebuilt.
+        A shapely polygon with its holes (a ring's opening), or None when the object cannot
+        be rebuilt.
 
     """
     from optgesture.shapes import silhouette
@@ -96,7 +97,7 @@ def object_silhouette(doc: dict[str, Any], basis: np.ndarray, origin: np.ndarray
     placed.apply_transform(T)
     placed.apply_translation(-np.asarray(origin, float))
     try:
-        return silhouette(placed, basis)
+        return silhouette(placed, basis, holes=True)
     except OptGestureError as exc:
         log.warning("silhouette not drawn: %s", exc)
         return None

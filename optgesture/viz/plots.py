@@ -19,6 +19,8 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import to_rgba
 from matplotlib.figure import Figure
+from matplotlib.patches import PathPatch
+from matplotlib.path import Path as MplPath
 from numpy.typing import ArrayLike
 
 from optgesture.io.atomic import write_atomic
@@ -285,6 +287,16 @@ def plot_viewer(
     return _draw_viewer(doc, _scene(doc, max_samples), path, dpi)
 
 
+def _filled(shape: Any, **style: Any) -> PathPatch:
+    """A patch that fills a shapely polygon and leaves its holes (a ring's opening) empty."""
+    rings = [np.asarray(shape.exterior.coords)] + [np.asarray(r.coords) for r in shape.interiors]
+    codes = [
+        np.r_[MplPath.MOVETO, np.full(len(r) - 2, MplPath.LINETO), MplPath.CLOSEPOLY]
+        for r in rings
+    ]
+    return PathPatch(MplPath(np.vstack(rings), np.concatenate(codes)), lw=0, **style)
+
+
 def _draw_viewer(doc: dict[str, Any], scene: Scene, path: str | Path, dpi: int) -> Path:
     view = _view_direction(doc)
     centre = _object_centre(doc)
@@ -293,9 +305,7 @@ def _draw_viewer(doc: dict[str, Any], scene: Scene, path: str | Path, dpi: int) 
     ax = fig.add_subplot()
     shape = object_silhouette(doc, view_basis(view), origin)
     if shape is not None:
-        ax.fill(
-            *np.asarray(shape.exterior.coords).T, color="0.85", zorder=0, label="object, projected"
-        )
+        ax.add_patch(_filled(shape, color="0.85", zorder=0, label="object, projected"))
     for k, ring in enumerate(object_contour(doc, view_basis(view), origin)):
         label = "silhouette contour (judged against)" if k == 0 else None
         ax.plot(*ring.T, color="0.25", lw=1.0, ls=":", zorder=1, label=label)
