@@ -39,6 +39,7 @@ from optgesture.shapes import (
     require_file,
     sample,
 )
+from optgesture.shapes.sampling import view_basis
 from optgesture.shapes.symmetry import is_mirror_symmetric, sample_mirrored
 from optgesture.spec import LoadedSpec
 from optgesture.timing.speech import Speech, speech_from_spec
@@ -279,10 +280,12 @@ def scene_of(loaded: LoadedSpec, obj: PlacedObject, robot: Robot) -> Scene:
     sag = robot.config.sagittal
     lateral = np.asarray(sag.normal, float) / np.linalg.norm(sag.normal)
     opt = loaded.spec.optimization
+    view = R.T @ view_direction(loaded, robot, obj)
+    up = view_basis(view, R.T @ np.array([0.0, 0.0, 1.0]))[1]  # seen from above: another axis
     return Scene(
         mesh=obj.mesh,
-        view=R.T @ view_direction(loaded, robot, obj),
-        up=R.T @ np.array([0.0, 0.0, 1.0]),
+        view=view,
+        up=up,
         sides=effector_sides(robot),
         lateral=R.T @ lateral,
         plane_offset=float((np.asarray(sag.point) - t) @ lateral),

@@ -199,3 +199,18 @@ def test_the_samples_say_which_technique_auto_chose_and_why(tmp_path):
     samples = pipeline.sample_object(loaded, pipeline.place_object(loaded, robot), robot)
     assert samples.depiction.startswith("trace: auto: 300 x 300 mm seen")
     assert "rotate" in samples.depiction
+
+
+@pytest.mark.parametrize("view", [[0, 0, 1], [0, 0, -1], [0, 1, 0]])
+def test_a_view_from_above_below_or_the_side_is_traced(tmp_path, view):
+    """A viewer looking down the up axis left no 'up' in the image plane: a traceback."""
+    from .utils import check_spec, write_yaml
+
+    text = (
+        "object: {primitive: sphere, size: 0.3, centre: [0.6, 0, 0.79]}\n"
+        f"sampling: {{n: 16, view_direction: {view}}}\n"
+    )
+    goals = check_spec(write_yaml(tmp_path, text))
+    P = goals.positions.reshape(-1, 3) - [0.6, 0, 0.79]
+    assert np.abs(P @ np.asarray(view, float)).max() < 1e-9  # in the silhouette plane
+    assert np.linalg.norm(P, axis=1) == pytest.approx(0.15, rel=0.01)  # on its rim

@@ -544,6 +544,12 @@ BAD_INPUTS: tuple[BadInput, ...] = (
         "depiction.technique",
         ("2500 mm wide", "wider than the hands can be apart", "use trace"),
     ),
+    BadInput(
+        "enclose_seen_along_the_hands_line",
+        SPHERE + "sampling: {n: 16, view_direction: [0, 1, 0]}\ndepiction: {technique: enclose}\n",
+        "depiction.technique",
+        ("looks along the line between the hands", "use trace"),
+    ),
 )
 
 

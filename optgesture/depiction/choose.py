@@ -14,9 +14,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from optgesture.shapes.sampling import view_basis
+
 from .assign import assign, together
 from .contours import contours
-from .enclose import axes, enclose
+from .enclose import enclose
 from .strokes import DepictionError, Scene, Strokes
 from .trace import trace
 
@@ -26,7 +28,7 @@ TRACE_COVERS = 0.9
 
 def _shape(scene: Scene) -> str:
     """The silhouette's size as seen, and its depth, in a few words."""
-    side, up = axes(scene)
+    side, up, _ = view_basis(scene.view, scene.up)
     p = contours(scene)[0].points
     width, height = float(np.ptp(p @ side)), float(np.ptp(p @ up))
     depth = float(np.ptp(np.asarray(scene.mesh.vertices) @ scene.view))

@@ -24,6 +24,11 @@ ROWS = 40
 def axes(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     """The silhouette plane's lateral axis (towards the first hand's side) and its up axis."""
     side = scene.lateral - (scene.lateral @ scene.view) * scene.view
+    if np.linalg.norm(side) < 1e-6:
+        raise DepictionError(
+            "the viewer looks along the line between the hands (from the robot's side): "
+            "held apart, the hands show no extent; use trace or another view direction"
+        )
     side /= np.linalg.norm(side)
     up = np.cross(scene.view, side)
     return side, up if up @ scene.up >= 0 else -up
