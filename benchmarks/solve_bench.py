@@ -33,6 +33,7 @@ import shutil
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -64,6 +65,8 @@ PROBLEMS = sorted((ROOT / "problems").glob("*.yaml"))
 #: Targets of the issue.
 TARGET_SOLVE_S = 0.100  # median solve of the reference problem [s]
 TARGET_RATIO = 3.0  # optimizer median / baseline median [-]
+#: Issue 16: the reference's full solve, drawn as its default technique, against the seed's.
+TARGET_TECHNIQUE_RATIO = 1.5
 TARGET_ERROR_MM = 1.0  # tracking error at every free target [mm]
 
 SCALING_KNOTS = (32, 64)
@@ -447,7 +450,7 @@ class PipelineBench:
     def result(self) -> dict:
         r = self.result_
         out: dict[str, Any] = {
-            "spec": str(self.spec_path.relative_to(ROOT)),
+            "spec": os.path.relpath(self.spec_path, ROOT),
             "wall_times_s": self.wall,
             "median_wall_s": median(self.wall),
             "min_wall_s": min(self.wall) if self.wall else math.nan,
@@ -692,6 +695,13 @@ def report(res: dict) -> list[str]:
             L.append(f"  (not timed: optgesture.pipeline no longer calls {', '.join(missing)})")
     for f in pl["failures"]:
         L.append(f"  FAILED: {f}")
+    pp = res.get("pipeline_points")
+    if pp:
+        L.append(
+            f"  the same spec with the seed's point samples (depiction.technique: points): median "
+            f"{ms(pp['median_wall_s']).strip()} ms, verified {joined(pp['verified'])}; the "
+            f"reference takes {pl['median_wall_s'] / pp['median_wall_s']:.2f}x"
+        )
     L.append("")
 
     # 3 ------------------------------------------------------------------------------------
@@ -831,6 +841,20 @@ def targets(res: dict) -> list[dict]:
                 "pass": bool(nfree > 0 and free <= TARGET_ERROR_MM and r["n_failed"] == 0),
             }
         )
+    pp = res.get("pipeline_points")
+    if pp:
+        ratio = res["pipeline"]["median_wall_s"] / pp["median_wall_s"]
+        rows.append(
+            {
+                "id": "technique_time",
+                "target": f"full solve of the reference (its default technique) <= "
+                f"{TARGET_TECHNIQUE_RATIO:g}x the seed's point samples "
+                f"({1e3 * pp['median_wall_s']:.0f} ms)",
+                "measured": f"{ratio:.2f}x",
+                "value": ratio,
+                "pass": bool(ratio <= TARGET_TECHNIQUE_RATIO),
+            }
+        )
     return rows
 
 
@@ -914,8 +938,14 @@ def run(args: argparse.Namespace, cache: Path) -> dict:
     res["ik_warm_start_iterations"] = ik_ws.iterations
     res["ik_warm_start_axis_error_max_deg"] = float(np.degrees(ik_ws.axis_error.max()))
 
-    # 2: the full pipeline on the reference, and its stages
-    res["pipeline"] = interleave({"ref": PipelineBench(SPEC, stages=True)}, repeats)["ref"]
+    # 2: the full pipeline on the reference, and its stages; against the seed's point samples
+    # (the same spec with depiction.technique: points), interleaved in the same run
+    seed = Path(tempfile.mkdtemp(prefix="solve_bench_")) / "pr2_ball_points.yaml"
+    seed.write_text(SPEC.read_text(encoding="utf-8") + "depiction: {technique: points}\n")
+    full = interleave(
+        {"ref": PipelineBench(SPEC, stages=True), "points": PipelineBench(seed)}, repeats
+    )
+    res["pipeline"], res["pipeline_points"] = full["ref"], full["points"]
 
     b = res["baseline"]["median_total_s"]
     o = res["optimizer"]

@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-import yaml
 
 import optgesture
 from optgesture.collision import check_trajectory, collision_model
@@ -11,7 +10,7 @@ from optgesture.optimize.solve import _slots
 from optgesture.robot.model import load_robot
 from optgesture.spec import spec_from_dict
 
-from .utils import PROBLEMS
+from .utils import baseline_problem
 
 
 @pytest.fixture(scope="module")
@@ -69,12 +68,10 @@ CROSSING = [
     ("pr2_torus", "arm-arm"),
     ("pr2_box_close", "arm-body"),
 ]
-BASELINE = {"pr2_box_outline": "outline"}  # the others: points
 
 
 def _solve(name: str, avoid: bool):
-    data = yaml.safe_load((PROBLEMS / f"{name}.yaml").read_text())
-    data.setdefault("depiction", {})["technique"] = BASELINE.get(name, "points")
+    data = baseline_problem(name)
     data.setdefault("optimization", {})["avoid_collisions"] = avoid
     data["degradation"] = {"enabled": False}  # the collision handling itself is under test
     return optgesture.solve(spec_from_dict(data, source=f"{name}.yaml"))

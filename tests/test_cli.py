@@ -68,7 +68,7 @@ def test_validate_reference_problem():
     assert result.exit_code == 0, result.output
     assert result.stdout.startswith("valid: ")
     assert "robot pr2 (14 joints, 2 hands)" in result.stdout
-    assert "32 surface samples -> 16 tuples" in result.stdout
+    assert "32 trace targets -> 16 tuples" in result.stdout  # depiction.technique: auto
     assert result.stderr == ""
 
 

@@ -119,6 +119,7 @@ def test_retiming_failure_is_a_failed_solve(monkeypatch, tmp_path):
         raise RetimingError("TOPP-RA found no parametrization")
 
     monkeypatch.setattr(retries, "retime", boom)  # box outline: phases off, the plain retime
+    monkeypatch.setattr(retries, "stopping", boom)  # ... or its corner stops
     res = runner.invoke(
         app, ["solve", str(PROBLEMS / "pr2_box_outline.yaml"), "-o", str(tmp_path / "out")]
     )

@@ -11,7 +11,7 @@ from optgesture.io.trajectory import to_dict
 from optgesture.robot.config import ROBOTS_DIR
 from optgesture.spec import spec_from_dict
 
-from .utils import DATA, PROBLEMS, needs_icub
+from .utils import DATA, PROBLEMS, baseline_problem, needs_icub
 
 
 def _solve(data: dict, base=PROBLEMS):
@@ -19,7 +19,7 @@ def _solve(data: dict, base=PROBLEMS):
 
 
 def _ball(**sections):
-    data = yaml.safe_load((PROBLEMS / "pr2_ball.yaml").read_text())
+    data = baseline_problem("pr2_ball")  # the degradation of the seed's points
     data.update(sections)
     return data
 
@@ -151,7 +151,7 @@ def test_baxter_with_gravity_on_its_s1_motors_gestures_closer(tmp_path):
     cfg = yaml.safe_load((ROBOTS_DIR / "baxter.yaml").read_text())
     cfg["dynamics"]["counterbalanced_joints"] = []
     (tmp_path / "baxter.yaml").write_text(yaml.safe_dump(cfg))
-    data = yaml.safe_load((PROBLEMS / "baxter_cylinder.yaml").read_text())
+    data = baseline_problem("baxter_cylinder")
     data["robot"] = str(tmp_path / "baxter.yaml")
     r = _solve(data)
     assert r.verified, r.report.summary()

@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-import yaml
 
 import optgesture
 from optgesture.legibility.cost import image_term, projectors
@@ -10,7 +9,7 @@ from optgesture.legibility.viewers import make_audience
 from optgesture.spec import spec_from_dict
 from optgesture.spec.schema import AudienceSpec
 
-from .utils import PROBLEMS
+from .utils import baseline_problem
 
 
 def test_chord_points_interpolate_the_targets():
@@ -26,7 +25,7 @@ def test_chord_points_interpolate_the_targets():
 
 
 def _solve(name: str, weight: float):
-    data = yaml.safe_load((PROBLEMS / f"{name}.yaml").read_text())
+    data = baseline_problem(name)  # the points: mirror partners on the midline
     data["legibility"] = {"weight": weight}
     return optgesture.solve(spec_from_dict(data, source=f"{name}.yaml"))
 

@@ -2,19 +2,18 @@
 
 import numpy as np
 import pytest
-import yaml
 
 import optgesture
 import optgesture.legibility.occlusion as occlusion
 from optgesture.spec import spec_from_dict
 
-from .utils import PROBLEMS
+from .utils import PROBLEMS, baseline_problem
 
 SIDE = [0.9, 1.5, 0.9]  # a viewer on the PR2's left: the right hand is behind the left arm
 
 
 def _solve(visibility: bool):
-    data = yaml.safe_load((PROBLEMS / "pr2_ball.yaml").read_text())
+    data = baseline_problem("pr2_ball")
     data["audience"] = {"viewers": [{"position": SIDE}]}
     data["legibility"] = {"visibility": visibility}
     data["degradation"] = {"enabled": False}

@@ -47,8 +47,8 @@ def test_infeasible_duration_reports_the_shortest(tmp_path):
     assert not check.passed and "shortest feasible" in check.detail
 
 
-def test_symmetric_object_gives_exact_mirror_pairs():
-    loaded = load_spec(PROBLEMS / "pr2_ball.yaml")
+def test_symmetric_object_gives_exact_mirror_pairs(tmp_path):
+    loaded = load_spec(spec_with(tmp_path, "pr2_ball", **{"depiction.technique": "points"}))
     robot = pipeline.resolve_robot(loaded)
     obj = pipeline.place_object(loaded, robot)
     samples = pipeline.sample_object(loaded, obj, robot)
@@ -60,7 +60,9 @@ def test_symmetric_object_gives_exact_mirror_pairs():
 
 def test_mirror_off_and_off_centre_objects_are_not_mirrored(tmp_path):
     for upd in ({"sampling.mirror": "off"}, {"object.centre": [0.6, 0.08, 0.79]}):
-        loaded = load_spec(spec_with(tmp_path, "pr2_ball", **upd))
+        loaded = load_spec(
+            spec_with(tmp_path, "pr2_ball", **upd, **{"depiction.technique": "points"})
+        )
         robot = pipeline.resolve_robot(loaded)
         obj = pipeline.place_object(loaded, robot)
         samples = pipeline.sample_object(loaded, obj, robot)

@@ -12,8 +12,9 @@ from matplotlib.figure import Figure
 import optgesture
 from optgesture.io import atomic
 from optgesture.io.trajectory import read_trajectory, write_trajectory
+from optgesture.spec import spec_from_dict
 from optgesture.viz import plots
-from tests.utils import PROBLEMS, ROOT
+from tests.utils import PROBLEMS, ROOT, baseline_problem
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 MIN_WIDTH = 600  # [px]
@@ -22,7 +23,8 @@ MIN_STD = 0.02  # pixel standard deviation (0..1 scale) of an image with somethi
 
 @pytest.fixture(scope="module")
 def doc(tmp_path_factory):
-    result = optgesture.solve(PROBLEMS / "pr2_box_outline.yaml")
+    data = baseline_problem("pr2_box_outline")  # outline samples, two constrained per hand
+    result = optgesture.solve(spec_from_dict(data, source="pr2_box_outline.yaml"))
     assert result.verified, result.report.summary()
     path = write_trajectory(result, tmp_path_factory.mktemp("plots") / "trajectory.json")
     return read_trajectory(path)

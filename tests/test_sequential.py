@@ -2,18 +2,17 @@
 
 import numpy as np
 import pytest
-import yaml
 
 import optgesture
 from optgesture.collision import check_trajectory
 from optgesture.io.trajectory import to_dict
 from optgesture.spec import spec_from_dict
 
-from .utils import PROBLEMS
+from .utils import baseline_problem
 
 
 def solve(name: str, planner: str):
-    data = yaml.safe_load((PROBLEMS / f"{name}.yaml").read_text())
+    data = baseline_problem(name)  # its constrained targets: what the planners differ on
     data.setdefault("optimization", {})["planner"] = planner
     data["degradation"] = {"enabled": False}  # the planner itself is under test
     return optgesture.solve(spec_from_dict(data, source=f"{name}.yaml"))

@@ -272,7 +272,8 @@ def test_load_reference_problem():
     s = loaded.spec
     assert (s.robot, s.object.primitive, s.object.size) == ("pr2", "sphere", 0.30)
     assert s.object.centre == (0.60, 0.0, 0.79)
-    assert (s.sampling.mode, s.sampling.n, s.sampling.seed) == ("surface", 32, 0)
+    assert (s.sampling.mode, s.sampling.n, s.sampling.seed) == (None, 32, 0)
+    assert (s.depiction.technique, s.technique) == (None, "auto")
     assert s.verify.position_mm == 5.0
 
 

@@ -96,7 +96,7 @@ def test_terms_of_a_solved_result(small):
     jerk = trajectory_jerk(result.timed)
     assert terms["smoothness"] == pytest.approx(jerk) and jerk > 0
     assert terms["duration"] == 0.0
-    assert terms["boundary"] == pytest.approx(1 - m["boundary_f"]) and 0 < terms["boundary"] < 1
+    assert terms["boundary"] == pytest.approx(1 - m["boundary_f"]) and 0 <= terms["boundary"] < 1
     margin = m["identification_margin"]
     assert terms["identification"] == pytest.approx((1 - margin) / 2) and -1 <= margin <= 1
 

@@ -206,6 +206,6 @@ def test_a_stroke_technique_orients_a_box_to_a_rectangle(technique):
 
 def test_the_points_keep_the_identifiable_view():
     """Points on the surface show more than the outline: their search is unchanged."""
-    obj, view, audience = _oriented(None)
+    obj, view, audience = _oriented("points")
     expected = best_view(obj.mesh, audience.direction, exclude="box")
     assert not isinstance(view, ty.Typical) and _same(view, expected)

@@ -6,14 +6,15 @@ import numpy as np
 import pytest
 
 import optgesture
+from optgesture.spec import spec_from_dict
 from optgesture.verify import verify
 
-from .utils import PROBLEMS
+from .utils import baseline_problem
 
 
 @pytest.fixture(scope="module")
-def base():
-    r = optgesture.solve(PROBLEMS / "pr2_box_outline.yaml")
+def base():  # the outline baseline: pairs closer than the separation, constrained
+    r = optgesture.solve(spec_from_dict(baseline_problem("pr2_box_outline"), source="box.yaml"))
     assert r.verified, r.report.summary()
     return r
 

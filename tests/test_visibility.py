@@ -18,13 +18,14 @@ from optgesture.legibility.visibility import (
     inside_robot,
     views_visibility,
 )
+from optgesture.spec import spec_from_dict
 
-from .utils import PROBLEMS
+from .utils import baseline_problem
 
 
 @pytest.fixture(scope="module")
-def ball():
-    return optgesture.solve(PROBLEMS / "pr2_ball.yaml")
+def ball():  # the seed's points: its right hand behind the left arm, seen from the left
+    return optgesture.solve(spec_from_dict(baseline_problem("pr2_ball"), source="pr2_ball.yaml"))
 
 
 def _samples(result, every: int = 25):

@@ -18,6 +18,20 @@ ROOT = Path(__file__).resolve().parents[1]
 PROBLEMS = ROOT / "problems"
 DATA = Path(__file__).resolve().parent / "data"
 
+#: The seed's sampling baseline each bundled problem was designed with, for the tests of the
+#: machinery it exercises (mirror pairs, constrained targets, crossing arms); the others: points.
+BASELINES = {"pr2_box_outline": "outline", "nao_box_outline": "outline"}
+
+
+def baseline_problem(name: str) -> dict:
+    """A bundled problem's spec as a dict, drawn with its sampling baseline (see BASELINES)."""
+    import yaml
+
+    data = yaml.safe_load((PROBLEMS / f"{name}.yaml").read_text(encoding="utf-8"))
+    data.setdefault("depiction", {})["technique"] = BASELINES.get(name, "points")
+    return data
+
+
 FK_POSITION_TOL = 1e-9  # [m] CasADi kinematics against Pinocchio
 FK_ROTATION_TOL = 1e-9  # [rad]
 
@@ -526,7 +540,7 @@ BAD_INPUTS: tuple[BadInput, ...] = (
     ),
     BadInput(
         "trace_with_manual_tuples",
-        SPHERE + "sampling: {n: 4}\ngoals: {tuples: [[0, 1], [2, 3]]}\n"
+        SPHERE + "sampling: {n: 8}\ngoals: {tuples: [[0, 1], [2, 3], [4, 5], [6, 7]]}\n"
         "depiction: {technique: trace}\n",
         "goals.tuples",
         ("trace", "points and outline"),

@@ -10,7 +10,7 @@ import json
 import logging
 import signal
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.console import Console
@@ -27,6 +27,9 @@ from optgesture.errors import (
     TrajectoryFormatError,
 )
 from optgesture.io.atomic import write_atomic
+
+if TYPE_CHECKING:
+    from optgesture.shapes import Samples
 
 app = typer.Typer(
     name="optgesture",
@@ -245,7 +248,7 @@ def validate(
             text = (
                 f"{spec}: robot {robot.name} ({robot.nv} joints, "
                 f"{robot.n_effectors} hands), {obj.source} of {obj.size:.3f} m, "
-                f"{len(samples)} {samples.mode} samples -> {goals.n_tuples} tuples"
+                f"{len(samples)} {_what(samples)} -> {goals.n_tuples} tuples"
             )
     except OptGestureError as exc:
         raise _bad_input(exc) from None
@@ -333,6 +336,13 @@ class Terminated(BaseException):
 
 def _terminated(signum: int, frame: object) -> None:
     raise Terminated
+
+
+def _what(samples: Samples) -> str:
+    """What the targets are: ``trace targets`` (a stroke technique) or ``surface samples``."""
+    if samples.depiction:
+        return f"{samples.depiction.split(':', 1)[0]} targets"
+    return f"{samples.mode} samples"
 
 
 def main() -> None:

@@ -291,8 +291,7 @@ def _filled(shape: Any, **style: Any) -> PathPatch:
     """A patch that fills a shapely polygon and leaves its holes (a ring's opening) empty."""
     rings = [np.asarray(shape.exterior.coords)] + [np.asarray(r.coords) for r in shape.interiors]
     codes = [
-        np.r_[MplPath.MOVETO, np.full(len(r) - 2, MplPath.LINETO), MplPath.CLOSEPOLY]
-        for r in rings
+        np.r_[MplPath.MOVETO, np.full(len(r) - 2, MplPath.LINETO), MplPath.CLOSEPOLY] for r in rings
     ]
     return PathPatch(MplPath(np.vstack(rings), np.concatenate(codes)), lw=0, **style)
 
