@@ -23,9 +23,10 @@ from optgesture.legibility.cost import image_term
 from optgesture.legibility.fidelity import keyframe_path, shape_points
 from optgesture.legibility.metrics import legibility_metrics
 from optgesture.legibility.occlusion import sight_rows
-from optgesture.legibility.stages import audience_of, orient_object, resolve_view
+from optgesture.legibility.stages import audience_of, orient_object, resolve_view, view_direction
 from optgesture.legibility.viewers import Audience
 from optgesture.optimize.solve import JointPath, knot_layout
+from optgesture.optimize.transitions import phase_guide
 from optgesture.prepare import (
     PlacedObject,
     effector_sides,
@@ -268,6 +269,18 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
                 rows, worst, _ = sight_rows(robot, audience, X, stroke_knots)
                 return rows, worst
 
+        guide = None
+        if s.timing.phases and s.optimization.phase_knots and s.optimization.weights.phase_path:
+            guide = phase_guide(
+                robot.effector_positions(robot.rest[None])[0],
+                goals.positions,
+                None if s.object.keyframes is not None else obj.mesh,
+                obj.T_base_object,
+                view_direction(loaded, robot, obj),
+                s.optimization.phase_knots,
+                s.optimization.weights.phase_path,
+            )
+
     if initial is not None and np.shape(initial) != (K_all, robot.nv):
         log.info(
             "%s: the initial guess is %s, not (%d, %d); not used",
@@ -277,7 +290,9 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
             robot.nv,
         )
         initial = None
-    path, timed, report = solve_with_retries(loaded, robot, goals, step, image, sight, initial)
+    path, timed, report = solve_with_retries(
+        loaded, robot, goals, step, image, sight, initial, guide
+    )
     target_times = timed.knot_times[path.knot_of_tuple]
     with stage("legibility"):  # the schedule: what is said when
         plan = schedule(

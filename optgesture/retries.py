@@ -18,6 +18,7 @@ from optgesture.legibility.cost import ImageTerm
 from optgesture.optimize.avoid import avoid_collisions
 from optgesture.optimize.sequential import plan_sequential
 from optgesture.optimize.solve import JointPath, optimize
+from optgesture.optimize.transitions import PhaseGuide
 from optgesture.robot.model import Robot
 from optgesture.spec import LoadedSpec
 from optgesture.spec.schema import OptimizationSpec
@@ -40,6 +41,7 @@ def solve_with_retries(
     image: ImageTerm | None = None,
     sight: Callable[[np.ndarray], tuple[dict, float]] | None = None,
     initial: np.ndarray | None = None,
+    guide: PhaseGuide | None = None,
 ) -> tuple[JointPath, TimedPath, Report]:
     """Optimize, retime, verify; re-solve while what failed between knots can be tightened.
 
@@ -51,7 +53,8 @@ def solve_with_retries(
     attempt also constrains the separation half-way between knots. Every attempt is recorded
     in ``path.stats["attempts"]``. ``initial`` (K, nv) [rad], if given, is the first attempt's
     initial guess instead of ``optimization.warm_start`` (not with the sequential planner,
-    which holds the other arms at its initial guess).
+    which holds the other arms at its initial guess). ``guide`` is the phases' guide
+    (:mod:`optgesture.optimize.transitions`), or None.
     """
     opt = loaded.spec.optimization
     phases = loaded.spec.timing.phases
@@ -65,7 +68,7 @@ def solve_with_retries(
         if opt.planner == "sequential":
             with stage("avoidance"):  # the arms' solves count to "optimize"
                 path = plan_sequential(
-                    robot, goals, opt, step, midpoints, previous, avoid, image, phases
+                    robot, goals, opt, step, midpoints, previous, avoid, image, phases, guide
                 )
         else:
             path = optimize(
@@ -77,6 +80,7 @@ def solve_with_retries(
                 initial=previous,
                 image=image,
                 phases=phases,
+                guide=guide,
             )
             if avoid or sight is not None:
                 with stage("avoidance"):
@@ -91,6 +95,7 @@ def solve_with_retries(
                         phases=phases,
                         pairs=None if avoid else np.zeros(0, int),
                         extra=sight,
+                        guide=guide,
                     )
         timed, report = _retime_and_verify(loaded, robot, goals, path, opt, image)
         attempts.append(

@@ -239,6 +239,10 @@ def test_zero_view_direction_rejected():
             {**SPHERE, "optimization": {"weights": {"position": -1}}},
             "optimization.weights.position",
         ),
+        (
+            {**SPHERE, "optimization": {"weights": {"phase_path": -1}}},
+            "optimization.weights.phase_path",
+        ),
         ({**SPHERE, "sampling": {"mode": "volume"}}, "sampling.mode"),
         ({**SPHERE, "goals": {"grouping": "random"}}, "goals.grouping"),
         ({**SPHERE, "robot": 5}, "robot"),

@@ -25,6 +25,7 @@ from optgesture.collision.linearize import active_pairs, linearize
 from optgesture.errors import SolveError
 from optgesture.goals.goalset import GoalSet
 from optgesture.optimize.solve import JointPath, optimize
+from optgesture.optimize.transitions import PhaseGuide
 from optgesture.robot.model import Robot
 from optgesture.spec.schema import OptimizationSpec
 
@@ -48,6 +49,7 @@ def avoid_collisions(
     image: Any = None,
     phases: bool = False,
     extra: Callable[[np.ndarray], tuple[dict, float]] | None = None,
+    guide: PhaseGuide | None = None,
 ) -> JointPath:
     """Re-solve until the convex proxies keep ``target`` apart at knots and mid-knots.
 
@@ -65,6 +67,7 @@ def avoid_collisions(
         extra: more rows to keep, re-linearized each iteration: ``extra(angles)`` returns
             ``(rows by key, worst)``, met when ``worst >= 0`` (the hands' lines of sight,
             :func:`optgesture.legibility.occlusion.sight_rows`).
+        guide: as for :func:`optimize` (the phases' guide).
 
     Returns:
         The last solution. ``stats["iterations"]`` and ``stats["solve_time"]`` add up the
@@ -128,6 +131,7 @@ def avoid_collisions(
                 fixed=fixed,
                 image=image,
                 phases=phases,
+                guide=guide,
             )
         except SolveError as exc:  # keep the last solution: verification judges it
             log.warning("collision re-solve %d failed (%s); keeping the last", iterations + 1, exc)

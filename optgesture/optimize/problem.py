@@ -66,6 +66,9 @@ class Structure:
             (:mod:`optgesture.legibility.cost`; its matrices are parameters).
         image_chords: whether the mid-knot chord term is too (forward kinematics half-way
             between knots: about 3x the Hessian's cost).
+        phase_guide: free knots P of each phase pulled to their guide
+            (:mod:`optgesture.optimize.transitions`: the knots and the hand half-way between
+            consecutive phase knots, their points are parameters); 0: no guide.
 
     """
 
@@ -80,6 +83,7 @@ class Structure:
     collision_slots: int = 0
     image_plane: bool = False
     image_chords: bool = False
+    phase_guide: int = 0
 
     @property
     def n_tuples(self) -> int:
@@ -197,6 +201,29 @@ def build(robot: Robot, structure: Structure, options: dict | None = None) -> Tr
         J += P_wimg[0] * img + P_wimg[1] * chord
         P_img = ca.vertcat(ca.vec(P_Qg), ca.vec(P_mid), ca.vec(P_Qm), P_wimg)
 
+    P_guide = ca.SX.sym("p_guide", 0, 1)
+    if structure.phase_guide:
+        # the phases' guide (PhaseGuide.points): each free phase knot, and the hand half-way
+        # between consecutive knots, pulled to its point; not the chords that join the stroke
+        Pk = structure.phase_guide
+        G = 2 * Pk
+        P_gpts = ca.SX.sym("p_gpts", 3, 2 * G * n)
+        P_gw = ca.SX.sym("p_gw")
+        guide = 0
+        last = structure.knot_of_tuple[-1]
+        for phase in range(2):
+            for j in range(G):
+                if phase == 0:  # chord (0, 1), knot 1, chord (1, 2), ..., knot P
+                    k, at_knot = j // 2, j % 2 == 1
+                else:  # knot last + 1, chord (last + 1, last + 2), ..., chord to rest
+                    k, at_knot = last + (j + 1) // 2, j % 2 == 0
+                out = knot_fk[k + 1] if at_knot else fk(0.5 * (X[:, k] + X[:, k + 1]))
+                for e in range(n):
+                    d = out[2 * e] - P_gpts[:, (phase * G + j) * n + e]
+                    guide += ca.dot(d, d)
+        J += P_gw * guide / (2 * G * n)
+        P_guide = ca.vertcat(ca.vec(P_gpts), P_gw)
+
     # separation at the knots and half-way between them (angles averaged: the spline through
     # the knots passes close to that mid-point, and verification re-checks densely)
     sep_fk = list(knot_fk)
@@ -218,7 +245,7 @@ def build(robot: Robot, structure: Structure, options: dict | None = None) -> Tr
         for j in range(S)
     ]
     g_all = ca.vertcat(*g, steps, *rows)
-    P = ca.vertcat(ca.vec(P_pos), ca.vec(P_ori), P_w, P_rest, P_dmin, ca.vec(P_col), P_img)
+    P = ca.vertcat(ca.vec(P_pos), ca.vec(P_ori), P_w, P_rest, P_dmin, ca.vec(P_col), P_img, P_guide)
     x = ca.vec(X)
     nlp = {"x": x, "p": P, "f": J, "g": g_all}
     ipopt = dict(IPOPT_DEFAULTS)
@@ -274,6 +301,20 @@ def pack_image(tr: Transcription, term) -> np.ndarray:
             [term.weight, term.chord_weight],
         ]
     )
+
+
+def pack_guide(tr: Transcription, guide) -> np.ndarray:
+    """The phase guide's block of the parameter vector (empty without it).
+
+    Args:
+        tr: the transcription.
+        guide: an :class:`optgesture.optimize.transitions.PhaseGuide`, or None.
+
+    """
+    if not tr.structure.phase_guide:
+        return np.zeros(0)
+    pts = np.asarray(guide.points, float).reshape(-1, 3).T
+    return np.concatenate([pts.ravel(order="F"), [guide.weight]])
 
 
 def pack_parameters(

@@ -20,6 +20,7 @@ from optgesture.collision.linearize import pairs_of_arm
 from optgesture.goals.goalset import GoalSet
 from optgesture.optimize.avoid import avoid_collisions
 from optgesture.optimize.solve import JointPath, knot_layout, optimize
+from optgesture.optimize.transitions import PhaseGuide
 from optgesture.robot.model import Robot
 from optgesture.spec.schema import OptimizationSpec
 
@@ -34,6 +35,7 @@ def plan_sequential(
     avoid: bool = True,
     image: Any = None,
     phases: bool = False,
+    guide: PhaseGuide | None = None,
 ) -> JointPath:
     """Plan the arms one after the other (see the module docstring).
 
@@ -64,6 +66,7 @@ def plan_sequential(
             fixed=fixed,
             image=image,
             phases=phases,
+            guide=guide,
         )
         if avoid:
             arm = robot.effector_names[e]
@@ -79,6 +82,7 @@ def plan_sequential(
                 pairs=pairs_of_arm(collision_model(robot), arm, against),
                 image=image,
                 phases=phases,
+                guide=guide,
             )
         X = path.angles.copy()
         per_arm.append(

@@ -20,10 +20,12 @@ from optgesture.optimize.problem import (
     Structure,
     get_transcription,
     knot_map,
+    pack_guide,
     pack_image,
     pack_parameters,
     solvers_built,
 )
+from optgesture.optimize.transitions import PhaseGuide
 from optgesture.robot.model import Robot
 from optgesture.spec.schema import OptimizationSpec
 from optgesture.stopwatch import timed
@@ -121,6 +123,7 @@ def optimize(
     fixed: np.ndarray | None = None,
     image: Any = None,
     phases: bool = False,
+    guide: PhaseGuide | None = None,
 ) -> JointPath:
     """Solve one multi-arm trajectory optimization.
 
@@ -140,6 +143,9 @@ def optimize(
             for this K), or None; a zero weight leaves it out of the NLP.
         phases: plan the preparation and the retraction too (:func:`knot_layout`): the
             first and last knots are held at rest, the step limits leave their segments free.
+        guide: with phases, where the phase knots should run
+            (:class:`optgesture.optimize.transitions.PhaseGuide`, for ``phase_knots``), or
+            None; a zero weight leaves it out of the NLP.
 
     Returns:
         The joint path at the knots and the solver statistics.
@@ -167,6 +173,7 @@ def optimize(
         COLLISION_SLOTS if linear_rows else 0,
         image is not None and (image.weight > 0 or image.chord_weight > 0),
         image is not None and image.chord_weight > 0,
+        lead - 1 if lead > 1 and guide is not None and guide.weight > 0 else 0,
     )
     options = {
         "max_iter": settings.max_iterations,
@@ -207,7 +214,7 @@ def optimize(
         step_rows = step_rows.copy()
         step_rows[:lead] = step_rows[K - 1 - lead :] = np.inf
     col_p, col_lb = _slots(linear_rows or [], structure.collision_slots, K, robot.nv, X0)
-    p = np.concatenate([p, col_p, pack_image(tr, image)])
+    p = np.concatenate([p, col_p, pack_image(tr, image), pack_guide(tr, guide)])
     lbg = np.concatenate([np.zeros(tr.n_sep), -step_rows.ravel(), col_lb])
     ubg = np.concatenate(
         [np.full(tr.n_sep, np.inf), step_rows.ravel(), np.full_like(col_lb, np.inf)]

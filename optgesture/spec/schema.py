@@ -205,6 +205,12 @@ class WeightsSpec(_Strict):
         velocity: squared joint steps between knots [1/rad^2].
         acceleration: squared second differences of joints between knots [1/rad^2].
         rest: squared distance to the rest posture [1/rad^2].
+        phase_path: pull of the preparation's and the retraction's free knots (and of the
+            hands half-way between them) to their guide, per squared metre: the shortest way
+            in task space from the hand at rest to the stroke's end that keeps off the
+            object's silhouette as the viewer sees it (grown by 10% of its extent): the
+            straight line where that is clear, else round the outline
+            (:mod:`optgesture.optimize.transitions`); 0: joint-space smoothness alone.
 
     """
 
@@ -213,6 +219,7 @@ class WeightsSpec(_Strict):
     velocity: Weight = 1.0
     acceleration: Weight = 1.0
     rest: Weight = 1.0e-3
+    phase_path: Weight = 1.0e4
 
 
 class OptimizationSpec(_Strict):
@@ -224,6 +231,8 @@ class OptimizationSpec(_Strict):
         phase_knots: free knots of the preparation and of the retraction each, between the
             rest posture (a fixed knot) and the stroke; planned in the same NLP, so the hands
             keep apart and off the body on the way too (``timing.phases: false`` drops them).
+            Two, so that ``weights.phase_path`` can bend the hands' way round the object
+            (with one, the leg into the stroke cut across a traced ball's silhouette).
         weights: cost weights.
         orientation: ``axis`` (approach axis against the normal; roll free), ``full``
             (the whole goal rotation) or ``none``.
@@ -250,7 +259,7 @@ class OptimizationSpec(_Strict):
     """
 
     knots: Annotated[int, Field(ge=2, le=1024), _NO_BOOL] | None = None
-    phase_knots: Annotated[int, Field(ge=0, le=16), _NO_BOOL] = 1
+    phase_knots: Annotated[int, Field(ge=0, le=16), _NO_BOOL] = 2
     weights: WeightsSpec = WeightsSpec()
     orientation: Literal["axis", "full", "none"] = "axis"
     min_effector_distance: Annotated[float, Field(ge=0, le=1), _NO_BOOL] | None = None
