@@ -160,6 +160,11 @@ def optimize(
             f"optimization.knots = {settings.knots} is fewer than the {M} goal tuples", {}
         )
     K, lead, kt = knot_layout(settings, M, phases)
+    if guide is not None and lead and guide.phase_knots != settings.phase_knots:
+        raise ValueError(
+            f"the phase guide is for {guide.phase_knots} phase knots, "
+            f"not optimization.phase_knots = {settings.phase_knots}"
+        )
     mode = settings.orientation
     structure = Structure(
         str(robot.config_path),
