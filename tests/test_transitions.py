@@ -171,3 +171,26 @@ def test_traced_ball_phases_keep_off_the_ball_as_seen(traced_ball, phase):
         assert np.linalg.norm(xy, axis=1).min() >= 0.98 * radius
         line = shapely.LineString(xy)
         assert line.intersection(disc).length <= 0.03 * line.length
+
+
+def test_a_guide_for_other_phase_knots_is_refused():
+    from optgesture.goals.goalset import GoalSet
+    from optgesture.optimize.solve import optimize
+    from optgesture.robot.model import load_robot
+    from optgesture.spec.schema import OptimizationSpec
+
+    robot = load_robot("pr2")
+    M = 2
+    pos = np.tile(CENTRE, (M, 2, 1))
+    goals = GoalSet(pos, np.tile(np.eye(3), (M, 2, 1, 1)), np.zeros((M, 2, 3)), np.zeros((M, 2)))
+    guide = phase_guide(
+        robot.effector_positions(robot.rest[None])[0],
+        pos,
+        None,
+        np.eye(4),
+        np.array([1.0, 0.0, 0.0]),
+        3,
+        1e4,
+    )
+    with pytest.raises(ValueError, match="phase_knots = 2"):
+        optimize(robot, goals, OptimizationSpec(phase_knots=2), phases=True, guide=guide)
