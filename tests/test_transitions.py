@@ -144,17 +144,18 @@ def _length(p: np.ndarray) -> float:
 
 @pytest.mark.parametrize("phase", ["preparation", "retraction"])
 def test_traced_ball_phases_run_close_to_the_straight_line(traced_ball, phase):
-    """Each phase at most 1.12x the straight line between its ends (was 1.21 for both).
+    """Each phase at most 1.16x the straight line between its ends (before: 1.21x).
 
     The bound: the hand that starts (or ends) at the ball's top must go round the ball, and the
     shortest way round the outline grown by 10% (as the guide does) is 1.04x the straight line
-    from PR2's rest hand; 0.08 more leaves the spline through the knots room to round the
-    turns. The other hand's way is clear (1.01x).
+    from PR2's rest hand. The spline through knots that close in on the stroke's end
+    (``CLOSING``) swings wider than that: 0.12 more leaves it room (1.14x measured). The other
+    hand's way is clear (1.02x before, 1.03x after).
     """
     phases, _, _, _, _ = traced_ball
     for p in phases[phase]:
         ratio = _length(p) / np.linalg.norm(p[-1] - p[0])
-        assert ratio <= 1.12
+        assert ratio <= 1.16
 
 
 @pytest.mark.parametrize("phase", ["preparation", "retraction"])

@@ -28,6 +28,13 @@ from optgesture.shapes.sampling import silhouette, view_basis
 
 MARGIN = 0.1  # the silhouette is grown by this share of its largest extent
 RING_SAMPLES = 128  # points along a walk round the outline
+# How the phase knots close in on the stroke's end (1: evenly along the guide). Traced, the
+# longer phase's length over the straight line and share over the object: 1 left the leg
+# into the stroke a third of the way, across a small ball's top (pr2_small_ball 1.04x, 14%;
+# pr2_ball 1.07x, 1%; pepper_ball 1.03x, 10%); 2 kept off (0%) but the spline through knots
+# so uneven swung wide (pr2_ball 1.21x); 1.2: 1.07x 10%, 1.11x 0%, 1.04x 5%; 1.4: 1.10x 2%,
+# 1.14x 0%, 1.05x 2%.
+CLOSING = 1.4
 
 
 @dataclass(frozen=True)
@@ -140,6 +147,21 @@ def grown_silhouette(
     return shape.buffer(margin), margin
 
 
+def guide_fractions(phase_knots: int) -> np.ndarray:
+    """Where along the guide, from rest, its 2P points lie (chord, knot 1, ..., knot P).
+
+    The knots close in on the stroke's end (knot j at ``1 - (1 - j / (P + 1))^CLOSING``), each
+    chord point half-way between its knots: the leg into the stroke, which the guide does not
+    pull (:class:`PhaseGuide`), is the shortest, so it cannot cut far across a small object.
+    """
+    P = int(phase_knots)
+    u = 1.0 - (1.0 - np.arange(P + 2) / (P + 1)) ** CLOSING
+    out = np.empty(2 * P)
+    out[0::2] = 0.5 * (u[:-2] + u[1:-1])
+    out[1::2] = u[1:-1]
+    return out
+
+
 def phase_guide(
     rest_hands: np.ndarray,
     positions: np.ndarray,
@@ -165,7 +187,7 @@ def phase_guide(
     centre = np.asarray(T_base_object, float)[:3, 3]
     shape, margin = (None, 0.0) if mesh is None else grown_silhouette(mesh, T_base_object, basis)
     P = int(phase_knots)
-    fractions = np.arange(1, 2 * P + 1) / (2 * P + 2)  # from rest, short of the stroke's chord
+    fractions = guide_fractions(P)
     n = len(rest_hands)
     out = np.empty((2, 2 * P, n, 3))
     for e in range(n):
