@@ -24,6 +24,7 @@ from optgesture.legibility.fidelity import keyframe_path, shape_points
 from optgesture.legibility.metrics import legibility_metrics
 from optgesture.legibility.occlusion import sight_rows
 from optgesture.legibility.stages import audience_of, orient_object, resolve_view, view_direction
+from optgesture.legibility.typical import Typical
 from optgesture.legibility.viewers import Audience
 from optgesture.optimize.solve import JointPath, knot_layout
 from optgesture.optimize.transitions import phase_guide
@@ -291,7 +292,7 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
         )
         initial = None
     path, timed, report = solve_with_retries(
-        loaded, robot, goals, step, image, sight, initial, guide
+        loaded, robot, goals, step, image, sight, initial, samples.stops, guide
     )
     target_times = timed.knot_times[path.knot_of_tuple]
     with stage("legibility"):  # the schedule: what is said when
@@ -308,6 +309,8 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
         metrics.update(
             viewpoint_score=view.score, viewpoint_area=view.area, viewpoint_distinct=view.distinct
         )
+        if isinstance(view, Typical):  # a stroke technique's view: the shape it reads nearest
+            metrics["viewpoint_nearest"] = view.nearest
     checks = list(report.checks) + timing_checks(s.timing, plan, target_times, timed)
     if s.verify.collisions != "off":
         with stage("collisions"):
@@ -320,11 +323,19 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
         if s.object.keyframes is not None:  # a use gesture: its shape is the keyframes' path
             shape = keyframe_path(goals.positions)
         else:
-            mode = "surface" if s.depiction.resolved(s.sampling.mode) == "points" else "outline"
+            mode = "surface" if s.technique == "points" else "outline"
             shape = shape_points(obj.mesh, obj.T_base_object, mode, audience.direction)
         metrics.update(
             legibility_metrics(
-                robot, audience, timed.times, timed.positions, plan.stroke, shape, obj, candidates
+                robot,
+                audience,
+                timed.times,
+                timed.positions,
+                plan.stroke,
+                shape,
+                obj,
+                candidates,
+                (target_times, samples.drawn(goals.indices)),
             )
         )
         metrics["dimensionless_jerk"] = trajectory_jerk(timed)

@@ -25,10 +25,11 @@ from optgesture.errors import (
 )
 from optgesture.goals import GoalSet, build_goalset
 from optgesture.goals.goalset import GoalError
+from optgesture.goals.tuples import valid_count_hint
 from optgesture.legibility.stages import view_direction
 from optgesture.robot.config import find_robot_config
 from optgesture.robot.model import Robot, load_robot
-from optgesture.robot.reach import unreachable
+from optgesture.robot.reach import arm_reach, unreachable
 from optgesture.shapes import (
     PRIMITIVES,
     Samples,
@@ -38,6 +39,7 @@ from optgesture.shapes import (
     require_file,
     sample,
 )
+from optgesture.shapes.sampling import view_basis
 from optgesture.shapes.symmetry import is_mirror_symmetric, sample_mirrored
 from optgesture.spec import LoadedSpec
 from optgesture.timing.speech import Speech, speech_from_spec
@@ -229,7 +231,7 @@ def sample_object(loaded: LoadedSpec, obj: PlacedObject, robot: Robot | None = N
         norm = np.linalg.norm(away, axis=1, keepdims=True)
         normals = np.where(norm > 1e-9, away / np.maximum(norm, 1e-12), [1.0, 0.0, 0.0])
         return Samples(P, normals, "surface")
-    technique = loaded.spec.depiction.resolved(s.mode)
+    technique = loaded.spec.technique
     if technique in STROKE_TECHNIQUES and robot is not None:
         return depict(loaded, obj, robot).to_samples()
     mode = "outline" if technique == "outline" else "surface"
@@ -268,23 +270,40 @@ def scene_of(loaded: LoadedSpec, obj: PlacedObject, robot: Robot) -> Scene:
     """
     n, count = robot.n_effectors, loaded.spec.sampling.n
     if count % n or count < 2 * n:
+        hint = f"N={2 * n}" if count < 2 * n else valid_count_hint(count, n)
         raise SpecError(
-            loaded.source, "sampling.n", f"{count} targets: use a multiple of {n} hands, >= {2 * n}"
+            loaded.source,
+            "sampling.n",
+            f"{count} targets: use a multiple of {n} hands, >= {2 * n} ({hint})",
         )
     R, t = obj.T_base_object[:3, :3], obj.T_base_object[:3, 3]
     sag = robot.config.sagittal
     lateral = np.asarray(sag.normal, float) / np.linalg.norm(sag.normal)
     opt = loaded.spec.optimization
+    view = R.T @ view_direction(loaded, robot, obj)
+    up = view_basis(view, R.T @ np.array([0.0, 0.0, 1.0]))[1]  # seen from above: another axis
     return Scene(
         mesh=obj.mesh,
-        view=R.T @ view_direction(loaded, robot, obj),
-        up=R.T @ np.array([0.0, 0.0, 1.0]),
+        view=view,
+        up=up,
         sides=effector_sides(robot),
         lateral=R.T @ lateral,
         plane_offset=float((np.asarray(sag.point) - t) @ lateral),
         separation=opt.hand_distance(robot.config.min_effector_distance) + opt.separation_margin,
         knots=count // n,
+        span=hands_span(robot),
     )
+
+
+def hands_span(robot: Robot) -> float:
+    """An upper bound on how far apart the hands can be [m]; inf for one hand.
+
+    The shoulders' distance plus both arms' reach (:func:`~optgesture.robot.reach.arm_reach`).
+    """
+    if robot.n_effectors != 2:
+        return float("inf")
+    shoulders, reach = arm_reach(robot)
+    return float(np.linalg.norm(shoulders[0] - shoulders[1]) + reach.sum())
 
 
 def depict(loaded: LoadedSpec, obj: PlacedObject, robot: Robot) -> Strokes:
@@ -298,7 +317,7 @@ def depict(loaded: LoadedSpec, obj: PlacedObject, robot: Robot) -> Strokes:
     d = loaded.spec.depiction
     scene = scene_of(loaded, obj, robot)
     try:
-        strokes = STROKE_TECHNIQUES[d.resolved(loaded.spec.sampling.mode)](scene, d.hands)
+        strokes = STROKE_TECHNIQUES[loaded.spec.technique](scene, d.hands)
     except DepictionError as exc:
         raise SpecError(loaded.source, "depiction.technique", str(exc)) from None
     log.info("depiction: %s (%s)", strokes.technique, strokes.reason)
@@ -308,7 +327,7 @@ def depict(loaded: LoadedSpec, obj: PlacedObject, robot: Robot) -> Strokes:
 def uses_strokes(loaded: LoadedSpec) -> bool:
     """Whether the spec's technique draws strokes (their knots are the tuples, in order)."""
     s = loaded.spec
-    return s.object.keyframes is None and s.depiction.resolved(s.sampling.mode) in STROKE_TECHNIQUES
+    return s.object.keyframes is None and s.technique in STROKE_TECHNIQUES
 
 
 def effector_sides(robot: Robot) -> np.ndarray:
@@ -323,7 +342,7 @@ def make_goals(loaded: LoadedSpec, robot: Robot, obj: PlacedObject, samples: Sam
     g, sag = loaded.spec.goals, robot.config.sagittal
     manual, order = g.tuples, g.order
     if uses_strokes(loaded) and (manual is not None or order != "auto"):
-        technique = loaded.spec.depiction.technique
+        technique = loaded.spec.technique
         key = "goals.tuples" if manual is not None else "goals.order"
         raise SpecError(
             loaded.source,

@@ -85,8 +85,8 @@ def test_two_hands_never_come_closer_than_the_separation(name, params, rotation,
 
 def test_torus_facing_the_viewer_has_two_loops_its_hole_drawn():
     mesh = _mesh("torus", rotation=(0, 90, 0), minor_ratio=0.3)
-    for hands in (1, 2):
-        strokes = trace(_scene(mesh, hands=hands, knots=32 // hands))
+    for hands in (1, 2):  # two hands rotating (auto draws the hole one after the other)
+        strokes = trace(_scene(mesh, hands=hands, knots=32 // hands), "rotate")
         assert all(len(hand) == 2 for hand in strokes.hands)  # outer loop, then the hole
         ring = 0.15 / 1.3  # outer radius = ring (1 + 0.3): the hole's radius is ring * 0.7
         for j, radius in enumerate((0.15, 0.7 * ring)):
@@ -96,8 +96,9 @@ def test_torus_facing_the_viewer_has_two_loops_its_hole_drawn():
 
 
 def test_torus_seen_edge_on_has_no_hole():
-    strokes = trace(_scene(_mesh("torus", minor_ratio=0.3)))  # the ring's axis is +z: edge-on
+    strokes = trace(_scene(_mesh("torus", minor_ratio=0.3)), "mirror")  # its axis +z: edge-on
     assert all(len(hand) == 1 for hand in strokes.hands)
+    assert "hole" not in strokes.reason
 
 
 def test_one_hand_gets_one_continuous_closed_stroke():
@@ -152,11 +153,20 @@ def test_pr2_ball_goals_trace_its_outline_in_order_and_apart(tmp_path):
     assert step.max() < 1.05 * step.mean()  # in order along the curve: even steps, no jumps
 
 
-def test_unset_technique_is_the_sampling_mode(tmp_path):
+def test_unset_technique_is_auto_unless_sampling_mode_names_a_baseline(tmp_path):
+    from .utils import PROBLEMS, check_spec, write_yaml
+
     unset = _spec(tmp_path)
+    assert np.array_equal(
+        unset.positions, _spec(tmp_path, "depiction: {technique: auto}\n").positions
+    )
+    text = (PROBLEMS / "pr2_ball.yaml").read_text(encoding="utf-8")
+    moded = check_spec(
+        write_yaml(tmp_path, text.replace("sampling:\n", "sampling:\n  mode: surface\n"))
+    )
     points = _spec(tmp_path, "depiction: {technique: points}\n")
-    assert np.array_equal(unset.positions, points.positions)
-    assert np.array_equal(unset.indices, points.indices)
+    assert np.array_equal(moded.positions, points.positions)  # the seed's samples
+    assert not np.allclose(unset.positions, points.positions)
 
 
 @pytest.mark.parametrize("hands", ["rotate", "mirror"])
@@ -168,6 +178,14 @@ def test_box_outline_knots_land_on_its_corners(hands):
     for corner in half * [[1, 1], [1, -1], [-1, 1], [-1, -1]]:
         assert np.linalg.norm(knots - corner, axis=1).min() < 1e-9  # a knot on every corner
     assert np.abs(np.abs(knots) - half).min(axis=1).max() < 1e-9  # all on the edges
+    stops = strokes.stops()  # the hands stop on the corners, and only there
+    for hand in strokes.hands:
+        at = hand[0].points[list(hand[0].stops), 1:]
+        assert np.allclose(np.abs(at), half, atol=1e-9)
+        assert set(hand[0].stops) <= set(stops)
+    on_corner = np.all(np.isclose(np.abs(knots), half, atol=1e-9), axis=1)
+    assert on_corner.sum() == sum(len(h[0].stops) for h in strokes.hands) == 4
+    assert strokes.to_samples().stops == stops
 
 
 def test_the_samples_say_which_technique_auto_chose_and_why(tmp_path):
@@ -181,3 +199,18 @@ def test_the_samples_say_which_technique_auto_chose_and_why(tmp_path):
     samples = pipeline.sample_object(loaded, pipeline.place_object(loaded, robot), robot)
     assert samples.depiction.startswith("trace: auto: 300 x 300 mm seen")
     assert "rotate" in samples.depiction
+
+
+@pytest.mark.parametrize("view", [[0, 0, 1], [0, 0, -1], [0, 1, 0]])
+def test_a_view_from_above_below_or_the_side_is_traced(tmp_path, view):
+    """A viewer looking down the up axis left no 'up' in the image plane: a traceback."""
+    from .utils import check_spec, write_yaml
+
+    text = (
+        "object: {primitive: sphere, size: 0.3, centre: [0.6, 0, 0.79]}\n"
+        f"sampling: {{n: 16, view_direction: {view}}}\n"
+    )
+    goals = check_spec(write_yaml(tmp_path, text))
+    P = goals.positions.reshape(-1, 3) - [0.6, 0, 0.79]
+    assert np.abs(P @ np.asarray(view, float)).max() < 1e-9  # in the silhouette plane
+    assert np.linalg.norm(P, axis=1) == pytest.approx(0.15, rel=0.01)  # on its rim

@@ -392,9 +392,15 @@ BAD_INPUTS: tuple[BadInput, ...] = (
     ),
     BadInput(
         "n_one_tuple",
-        SPHERE + "sampling: {n: 2}\n",
+        SPHERE + "sampling: {mode: surface, n: 2}\n",
         "sampling.n",
         ("single 2-tuple", "use N >= 4"),
+    ),
+    BadInput(
+        "n_one_knot_per_hand",
+        SPHERE + "sampling: {n: 2}\n",
+        "sampling.n",
+        ("2 targets", "multiple of 2 hands, >= 4", "N=4"),
     ),
     BadInput(
         "tuple_wrong_length",
@@ -530,6 +536,19 @@ BAD_INPUTS: tuple[BadInput, ...] = (
         "object: {primitive: sphere, size: 0.06}\ndepiction: {technique: trace, hands: mirror}\n",
         "depiction.technique",
         ("narrower than the hands' separation",),
+    ),
+    BadInput(
+        "enclose_wider_than_the_arms_span",
+        "object: {primitive: box, size: 2.5, centre: [0.6, 0, 0.8], rotation_deg: [0, 0, 0]}\n"
+        "sampling: {n: 24}\ndepiction: {technique: enclose}\n",
+        "depiction.technique",
+        ("2500 mm wide", "wider than the hands can be apart", "use trace"),
+    ),
+    BadInput(
+        "enclose_seen_along_the_hands_line",
+        SPHERE + "sampling: {n: 16, view_direction: [0, 1, 0]}\ndepiction: {technique: enclose}\n",
+        "depiction.technique",
+        ("looks along the line between the hands", "use trace"),
     ),
 )
 
