@@ -13,7 +13,8 @@ work by: median F >= 0.85, no gesture below F 0.7, the object first among the pr
 >= 90% of the gestures, the stroke at most 1.3x the traced contour's length.
 
 With ``--technique`` (repeatable, or ``all``), every problem and mesh is solved instead with
-``depiction.technique`` set (the problem's YAML otherwise as written; meshes with 24 targets),
+``depiction.technique`` set (``default``: as shipped, the problem as written and the mesh with
+no technique, so ``auto``) (the problem's YAML otherwise as written; meshes with 24 targets),
 where the technique applies: ``trace`` and ``auto`` always, ``enclose`` where ``auto`` would
 choose it (silhouette narrower than the hands trace apart), ``mold`` for round or 3D objects
 (sphere, cylinder, cone, torus, and the meshes in :data:`ROUND_MESHES`). Each row then adds the
@@ -53,7 +54,7 @@ from optgesture.spec import load_spec, spec_from_dict  # noqa: E402
 
 SHARED = Path("/work/shared/objects")
 TARGETS = {"median_f": 0.85, "min_f": 0.7, "first_share": 0.9, "length_ratio": 1.3}
-TECHNIQUES = ("trace", "enclose", "mold", "auto")
+TECHNIQUES = ("default", "trace", "enclose", "mold", "auto")
 #: Primitives and shared meshes with depth to mold (round or 3D, not flat or boxy).
 ROUND = ("sphere", "cylinder", "cone", "torus")
 ROUND_MESHES = ("sphere_smooth", "stone")
@@ -79,6 +80,8 @@ def gestures(meshes: Path | None) -> list[tuple[str, str, Any]]:
 
 def _applies(technique: str, loaded: Any, round_: bool) -> bool:
     """Whether the technique is measured on this gesture (see the module docstring)."""
+    if technique == "default":
+        return True
     if technique == "mold":
         return round_
     if technique != "enclose":
@@ -105,7 +108,9 @@ def technique_gestures(
     out = []
     for name, data, source, base, round_ in specs:
         for t in techniques:
-            d = {**data, "depiction": {**data.get("depiction", {}), "technique": t}}
+            d = data  # default: as shipped (the problem as written; a mesh with no technique)
+            if t != "default":
+                d = {**data, "depiction": {**data.get("depiction", {}), "technique": t}}
             loaded = spec_from_dict(d, source=source, base_dir=base)
             if _applies(t, loaded, round_):
                 out.append((name, t, loaded))

@@ -1,5 +1,7 @@
-# NAO (58 cm tall) draws the outline of a box as the person in front of it sees it, with both
-# 5-DoF arms in mirror image: the PR2's box outline scaled to NAO's gesture space. Needs the
+# NAO (58 cm tall) shows a box the person in front of it sees, 76 x 51 mm: the PR2's box
+# outline scaled to NAO's gesture space. Too small for both hands to trace together (they keep
+# 70 mm apart), it is enclosed: the palms show its width (depiction.technique: auto; set
+# `depiction: {technique: trace}` to have one hand after the other trace it). Needs the
 # softbank extra (qibullet); without SoftBank's meshes, collisions use NAO's capsule proxies.
 name: nao_box_outline
 robot: nao

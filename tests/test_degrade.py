@@ -1,5 +1,7 @@
 """Graceful degradation: each path of the policy, recorded, and never a clipped joint."""
 
+import re
+
 import numpy as np
 import pytest
 import yaml
@@ -157,9 +159,10 @@ def test_baxter_with_gravity_on_its_s1_motors_gestures_closer(tmp_path):
     assert r.verified, r.report.summary()
     first = r.degradation[0]
     assert (first["step"], first["failure"]) == ("closer", "effort")
-    assert first["why"].startswith("effort: peak 59.52 Nm on left_s1")
+    peak = re.match(r"effort: peak (\d+\.\d+) Nm on left_s1", first["why"])
+    assert peak and float(peak.group(1)) > 50.0  # over s1's 50 Nm (59.5-60.2 measured)
     effort = next(c for c in r.report.checks if c.name == "effort")
-    assert effort.passed and "left_s1" in effort.detail
+    assert effort.passed and re.search(r"on (left|right)_s1", effort.detail)  # s1 still peaks
     assert r.loaded.spec.object.centre[0] < 0.7 and _within_limits(r)
 
 

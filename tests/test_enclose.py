@@ -44,9 +44,12 @@ def test_enclose_needs_two_hands():
         (("sphere", 0.08, {}), 2, "enclose"),  # narrower than the separation (0.11 m)
         (("sphere", 0.08, {}), 1, "trace"),
         # a flat bar, 0.5 x 0.06 m seen: rotate brings the hands 0.06 m apart, mirror stops
-        # 0.055 m short of the middle at the top and bottom: 80% of the outline
-        (("box", 0.50, {"x": 0.1, "y": 1.0, "z": 0.12}), 2, "enclose"),
+        # 0.055 m short of the middle at the top and bottom (80% of the outline), but it is
+        # 4.5 separations wide: one hand after the other
+        (("box", 0.50, {"x": 0.1, "y": 1.0, "z": 0.12}), 2, "trace"),
         (("box", 0.50, {"x": 0.1, "y": 1.0, "z": 0.12}), 1, "trace"),
+        # the same bar 0.2 m wide (1.8 separations): enclosed
+        (("box", 0.20, {"x": 0.1, "y": 1.0, "z": 0.3}), 2, "enclose"),
     ],
 )
 def test_auto_traces_what_the_hands_can_draw_and_says_why(mesh, hands, expected):
@@ -57,6 +60,8 @@ def test_auto_traces_what_the_hands_can_draw_and_says_why(mesh, hands, expected)
     strokes = auto(scene)
     assert strokes.technique == expected
     assert strokes.reason.startswith("auto: ") and why in strokes.reason
+    if hands == 2 and name == "box" and size == 0.50:
+        assert "4.5 x their separation wide" in why and strokes.reason.endswith("alternate")
     if expected == "enclose":  # together, the hands would draw less than 90% of the outline
         with pytest.raises(DepictionError):
             trace(scene, "rotate")

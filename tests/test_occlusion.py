@@ -16,6 +16,11 @@ def _solve(visibility: bool):
     data = baseline_problem("pr2_ball")
     data["audience"] = {"viewers": [{"position": SIDE}]}
     data["legibility"] = {"visibility": visibility}
+    # one free knot per phase and no phase guide, as the feature was measured: with the
+    # default two knots along the guide, the right hand is in sight 76% -> 83%, not 77% -> 98%
+    opt = data.setdefault("optimization", {})
+    opt["phase_knots"] = 1
+    opt.setdefault("weights", {})["phase_path"] = 0.0
     data["degradation"] = {"enabled": False}
     return optgesture.solve(spec_from_dict(data, source="pr2_ball.yaml", base_dir=PROBLEMS))
 

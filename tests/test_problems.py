@@ -202,5 +202,6 @@ def test_effort_recomputed(solved):
     (check,) = [c for c in doc["verification"]["checks"] if c["name"] == "effort"]
     assert check["passed"] and worst <= 1.0
     # the check takes the samples and the continuous trajectory at 500 Hz: its peak is the
-    # samples' or above
-    assert 0.9 * check["value"] <= worst <= check["value"] * (1 + 1e-9)
+    # samples' or above (by up to 30% where the hands stop at a traced corner: the
+    # acceleration steps there, between two 200 Hz samples)
+    assert 0.7 * check["value"] <= worst <= check["value"] * (1 + 1e-9)

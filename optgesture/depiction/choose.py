@@ -6,8 +6,9 @@ silhouette: one hand always traces (it cannot hold an extent); two hands trace w
 assignment (:mod:`optgesture.depiction.assign`) lets them draw at least :data:`TRACE_COVERS`
 of the outer contour *together* (``rotate``, or ``mirror`` stopping short of meeting at the top
 and bottom), holes then drawn as ``assign`` sees fit (a ring's opening one hand after the
-other). An outer contour only ``alternate`` can close (one hand after the other: a small
-object) is enclosed instead, palms facing each other: a size gesture.
+other). An outer contour only ``alternate`` can close (one hand after the other) is traced that
+way when the silhouette is at least :data:`TRACE_WIDER` separations wide (a flat stone seen
+edge-on), and enclosed when smaller, palms facing each other: a size gesture.
 """
 
 from __future__ import annotations
@@ -24,15 +25,19 @@ from .trace import trace
 
 #: Trace when the hands draw at least this share of the contours' length.
 TRACE_COVERS = 0.9
+#: ... or when the silhouette is at least this many hand separations wide (a flat stone seen
+#: edge-on, a bar): one hand after the other traces it; anything smaller is enclosed.
+TRACE_WIDER = 2.0
 
 
-def _shape(scene: Scene) -> str:
-    """The silhouette's size as seen, and its depth, in a few words."""
+def _shape(scene: Scene) -> tuple[str, float]:
+    """The silhouette's size as seen, and its depth, in a few words; and its width [m]."""
     side, up, _ = view_basis(scene.view, scene.up)
     p = contours(scene)[0].points
     width, height = float(np.ptp(p @ side)), float(np.ptp(p @ up))
     depth = float(np.ptp(np.asarray(scene.mesh.vertices) @ scene.view))
-    return f"{width * 1000:.0f} x {height * 1000:.0f} mm seen, {depth * 1000:.0f} mm deep"
+    text = f"{width * 1000:.0f} x {height * 1000:.0f} mm seen, {depth * 1000:.0f} mm deep"
+    return text, width
 
 
 def together_share(scene: Scene, hands: str = "auto") -> float:
@@ -59,7 +64,7 @@ def decide(scene: Scene, hands: str = "auto") -> tuple[Strokes, str]:
         DepictionError: a degenerate silhouette, or neither technique can depict it.
 
     """
-    shape = _shape(scene)
+    shape, width = _shape(scene)
     if scene.n_hands == 1:
         return trace(scene, hands), f"{shape}; one hand: it traces the outline"
     if hands == "alternate":
@@ -67,10 +72,16 @@ def decide(scene: Scene, hands: str = "auto") -> tuple[Strokes, str]:
     share = together_share(scene, hands)
     if share >= TRACE_COVERS:
         return trace(scene, hands), f"{shape}; the hands trace {share:.0%} of its outline together"
+    short = f"the hands can trace only {share:.0%} of its outline together"
+    if width >= TRACE_WIDER * scene.separation:
+        return trace(scene, hands), (
+            f"{shape}; {short}, but it is {width / scene.separation:.1f} x their separation "
+            "wide: they trace it one after the other"
+        )
     strokes = enclose(scene, hands)
     return strokes, (
-        f"{shape}; the hands can trace only {share:.0%} of its outline together (less than "
-        f"{TRACE_COVERS:.0%}, {scene.separation * 1000:.0f} mm apart at least): they show its size"
+        f"{shape}; {short} (less than {TRACE_COVERS:.0%}, {scene.separation * 1000:.0f} mm "
+        f"apart at least) and it is narrower than {TRACE_WIDER:g} x that: they show its size"
     )
 
 
