@@ -667,3 +667,35 @@ def test_refine_minimum_does_not_compute_ties():
     D, exact, calls = lower.copy(), np.zeros((T, 2), dtype=bool), []
     refine_minimum(D, exact, lower, np.arange(2), evaluate, chunk=32, tie=0.0)
     assert sum(calls) >= T - 32
+
+
+def test_refine_minimum_bounds_by_the_hulls_before_the_meshes():
+    """Two hands tracing a ball together stay a diameter apart: with only the sweep's loose
+    bounds, every sample's mesh distance was computed (4581 on the reference); the hulls'
+    distances (0.3 mm under the meshes') leave a handful, and the minimum is the same."""
+    from optgesture.collision.bounds import RELATIVE, refine_minimum
+
+    rng = np.random.default_rng(3)
+    T = 1200
+    truth = 0.1133 + 0.002 * np.abs(np.sin(np.linspace(0, 3, T)))[:, None]  # a plateau
+    hull = truth - 3e-4  # the hulls, 0.3 mm inside the meshes
+    results = {}
+    for bounded in (False, True):
+        lower = truth - rng.uniform(0.01, 0.05, size=(T, 1))  # the sweep's coherence bounds
+        D, exact, calls = lower.copy(), np.zeros((T, 1), dtype=bool), []
+
+        def evaluate(rows, cols, D=D, exact=exact, calls=calls):
+            calls.append(len(rows))
+            D[rows, cols], exact[rows, cols] = truth[rows, cols], True
+
+        def bound(rows, cols, lower=lower):
+            lower[rows, cols] = np.maximum(lower[rows, cols], hull[rows, cols])
+
+        refine_minimum(
+            D, exact, lower, np.arange(1), evaluate, relative=RELATIVE,
+            bound=bound if bounded else None,
+        )  # fmt: skip
+        found = np.where(exact, D, np.inf).min()
+        assert truth.min() <= found <= truth.min() * (1 + RELATIVE)  # certified
+        results[bounded] = sum(calls)
+    assert results[False] > 1000 and results[True] < 100

@@ -55,6 +55,12 @@ def tighten(D: np.ndarray, exact: np.ndarray, lower: np.ndarray, S: np.ndarray) 
 #: its meshes do (PR2's shoulder pan links and the base: 18.210366 mm at every sample, hull
 #: and mesh equal to 1e-17 m) had its mesh distance computed at every sample.
 TIE = 1e-9
+#: A share of the minimum within which the mesh level's minimum is refined (a certified
+#: interval: the true minimum is in ``[best * (1 - RELATIVE), best]``, and never below 0 when
+#: ``best > 0``). Two hands tracing a ball's outline together stay a diameter apart: every
+#: sample's finger hulls (0.3 mm inside the meshes) were within the hull slack of the
+#: minimum, and the reference's mesh check computed 9565 entries (1.65 s).
+RELATIVE = 2e-3
 
 
 def refine_minimum(
@@ -65,23 +71,40 @@ def refine_minimum(
     evaluate: Callable[[np.ndarray, np.ndarray], None],
     chunk: int = 32,
     tie: float = TIE,
+    relative: float = 0.0,
+    bound: Callable[[np.ndarray, np.ndarray], None] | None = None,
 ) -> None:
     """Make the minimum of ``D[:, columns]`` exact (branch and bound on the lower bounds).
 
     Entries are computed in increasing order of their lower bound until no uncomputed entry
-    can be below the smallest computed one by more than ``tie`` [m]. ``evaluate(rows, cols)``
-    must fill ``D`` and ``exact`` at those entries.
+    can be below the smallest computed one by more than ``tie`` [m], or ``relative`` times
+    that smallest distance when it is positive (a collision is never missed: an entry whose
+    bound is below zero is below ``best * (1 - relative)``). ``evaluate(rows, cols)`` must fill
+    ``D`` and ``exact`` at those entries. ``bound(rows, cols)``, if given, raises ``lower`` at
+    those entries with a cheaper bound (the convex hulls' distance under the meshes'): once the
+    first chunk has given a finite minimum, every entry still in question is bounded so, in one
+    batch, before any more is computed exactly.
     """
+
+    def slack(best: float) -> float:
+        return max(tie, relative * best) if np.isfinite(best) and best > 0 else tie
+
     sub_exact = exact[:, columns]
     best = D[:, columns][sub_exact].min() if sub_exact.any() else np.inf
     sub_lower = lower[:, columns]
-    rows, cols = np.nonzero(~sub_exact & (sub_lower < best - tie))
+    rows, cols = np.nonzero(~sub_exact & (sub_lower < best - slack(best)))
     bounds = sub_lower[rows, cols]
     while rows.size:
         near = np.argpartition(bounds, chunk)[:chunk] if rows.size > chunk else slice(None)
         r, c = rows[near], cols[near]
         evaluate(r, columns[c])
         best = min(best, float(D[r, columns[c]].min()))
-        keep = bounds < best - tie
+        keep = bounds < best - slack(best)
         keep[near] = False
         rows, cols, bounds = rows[keep], cols[keep], bounds[keep]
+        if bound is not None and rows.size:
+            bound(rows, columns[cols])
+            bound = None  # once: best only decreases, so no other entry comes into question
+            bounds = lower[rows, columns[cols]]
+            keep = bounds < best - slack(best)
+            rows, cols, bounds = rows[keep], cols[keep], bounds[keep]

@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from optgesture.collision.bounds import refine_minimum
+from optgesture.collision.bounds import RELATIVE, refine_minimum
 from optgesture.collision.distance import LEVELS
 from optgesture.collision.model import CollisionModel, verification_model
 from optgesture.errors import OptGestureError, UnknownNameError
@@ -226,13 +226,30 @@ class _Level:
             dist.evaluate_entries(Q, model.active, rows, cols, level, D)
             exact[rows, cols] = True
 
+        def hull_bound(rows: np.ndarray, cols: np.ndarray) -> None:
+            """The convex hulls' distances: each contains its mesh, so they bound it below."""
+            H = lower.copy()
+            dist.evaluate_entries(Q, model.active, rows, cols, "hull", H)
+            lower[rows, cols] = np.maximum(lower[rows, cols], H[rows, cols])
+
         group_of = np.array([model.pairs[p][2] for p in model.active_pair], dtype=object)
         self.minima: dict[str, GroupMinimum] = {}
         for g in GROUPS:
             cols = np.flatnonzero(group_of == g)
             if cols.size == 0:
                 continue
-            refine_minimum(D, exact, lower, cols, evaluate)
+            # the meshes: to a share of the minimum (bounds.RELATIVE), the hulls' distances
+            # bounding them first; the hulls exactly
+            mesh = level == "mesh"
+            refine_minimum(
+                D,
+                exact,
+                lower,
+                cols,
+                evaluate,
+                relative=RELATIVE if mesh else 0.0,
+                bound=hull_bound if mesh else None,
+            )
             sub = np.where(exact[:, cols], D[:, cols], np.inf)
             k, c = np.unravel_index(int(np.argmin(sub)), sub.shape)
             la, lb, _ = model.pairs[model.active_pair[cols[c]]]
