@@ -403,6 +403,7 @@ class PipelineBench:
         self.n_attempts: list[int] = []
         self.verified: list[bool] = []
         self.stage_runs: list[dict] = []
+        self.stage_times: list[dict[str, float]] = []  # Result.stage_times of each timed run
         self.failures: list[str] = []
         self.result_ = None
         self.warmup_wall = math.nan
@@ -423,6 +424,7 @@ class PipelineBench:
         self.attempts.append(_attempt_label(att))
         self.n_attempts.append(len(att))
         self.verified.append(r.verified)
+        self.stage_times.append(dict(r.stage_times))
         self.result_ = r
 
     def warm_up(self) -> None:
@@ -438,6 +440,7 @@ class PipelineBench:
             xs.clear()
         self.n_attempts.clear()
         self.verified.clear()
+        self.stage_times.clear()
 
     def run(self) -> None:
         self._one()
@@ -463,6 +466,10 @@ class PipelineBench:
             "verified": sorted(set(self.verified)),
             "warmup_wall_s": self.warmup_wall,
             "failures": self.failures,
+            "result_stage_times_s": {
+                k: median([st.get(k, 0.0) for st in self.stage_times])
+                for k in sorted({k for st in self.stage_times for k in st})
+            },
         }
         if r is not None:
             out.update(
@@ -695,8 +702,15 @@ def report(res: dict) -> list[str]:
             L.append(f"  (not timed: optgesture.pipeline no longer calls {', '.join(missing)})")
     for f in pl["failures"]:
         L.append(f"  FAILED: {f}")
+
+    def split(r: dict) -> str:
+        st = r.get("result_stage_times_s") or {}
+        return ", ".join(f"{k} {1e3 * v:.0f}" for k, v in st.items()) + " ms"
+
+    L.append(f"  Result.stage_times (medians): {split(pl)}")
     pp = res.get("pipeline_points")
     if pp:
+        L.append(f"  points: Result.stage_times (medians): {split(pp)}")
         L.append(
             f"  the same spec with the seed's point samples (depiction.technique: points): median "
             f"{ms(pp['median_wall_s']).strip()} ms, verified {joined(pp['verified'])}; the "

@@ -152,13 +152,36 @@ def test_a_sphere_stays_put_and_a_torus_shows_its_hole():
 
 
 def test_the_batched_distance_is_the_recognizers():
+    from optgesture.legibility.recognize import EPSILON, batch_distance
+
     rng = np.random.default_rng(3)
     a = cloud([rng.normal(size=(40, 2))])
     templates = np.stack([template_clouds([rng.normal(size=(30, 2))]) for _ in range(3)])
-    expected = [greedy_distance(a, t) for t in templates]
-    assert np.allclose(ty.batch_distance(a, templates), expected, rtol=0, atol=1e-12)
-    # fewer starts: never closer than every start
-    assert np.all(ty.batch_distance(a, templates, ty.STEP) >= np.array(expected) - 1e-12)
+    n = len(a)
+    step = max(1, int(np.floor(n ** (1.0 - EPSILON))))
+    expected = [_greedy_by_hand(a, t, step) for t in templates]
+    assert np.allclose(batch_distance(a, templates), expected, rtol=0, atol=1e-12)
+    assert [greedy_distance(a, t) for t in templates] == pytest.approx(expected, abs=1e-12)
+    # fewer starts: never closer than more starts
+    assert np.all(batch_distance(a, templates, ty.STEP) >= np.array(expected) - 1e-12)
+
+
+def _greedy_by_hand(a: np.ndarray, phases: np.ndarray, step: int) -> float:
+    """$P's greedy match written out: every phase, both ways round, every step-th start."""
+    n = len(a)
+    weights = 1.0 - np.arange(n) / n
+    best = np.inf
+    for b in phases:
+        for X, Y in ((a, b), (b, a)):
+            for start in range(0, n, step):
+                free, total = list(range(n)), 0.0
+                for k in range(n):
+                    d = [float(np.linalg.norm(X[(start + k) % n] - Y[j])) for j in free]
+                    m = int(np.argmin(d))
+                    total += weights[k] * d[m]
+                    free.pop(m)
+                best = min(best, total / weights.sum())
+    return best
 
 
 @pytest.fixture

@@ -90,12 +90,31 @@ def greedy_distance(a: np.ndarray, b: np.ndarray) -> float:
         b: (n, 2) a cloud, or (P, n, 2) the same shape's clouds at several phases.
 
     """
-    b = np.asarray(b, float).reshape(-1, *np.shape(a))
-    n = len(a)
-    starts = np.arange(0, n, max(1, int(np.floor(n ** (1.0 - EPSILON)))))
-    D = np.linalg.norm(a[None, :, None] - b[:, None, :], axis=-1)  # (P, n, n)
-    D = np.concatenate([D, D.transpose(0, 2, 1)])  # both ways round
-    which = np.repeat(np.arange(len(D)), len(starts))  # every (way, phase, start)
+    b = np.asarray(b, float).reshape(1, -1, *np.shape(a))
+    return float(batch_distance(np.asarray(a, float), b)[0])
+
+
+def batch_distance(a: np.ndarray, templates: np.ndarray, step: int | None = None) -> np.ndarray:
+    """$P's greedy distance of one cloud to many templates (:func:`greedy_distance` each).
+
+    Args:
+        a: (n, 2) a cloud.
+        templates: (T, P, n, 2) each template's clouds at P phases.
+        step: walks start at every ``step``-th point (default: every point, as the
+            recognizer; :data:`STEP`, about sqrt(n) starts, is $P's own choice).
+
+    Returns:
+        (T,) each template's distance, the best over its phases [RMS radii].
+
+    """
+    T, P, n = templates.shape[:3]
+    if step is None:
+        step = max(1, int(np.floor(n ** (1.0 - EPSILON))))
+    starts = np.arange(0, n, step)
+    D = np.linalg.norm(a[None, None, :, None] - templates[:, :, None, :], axis=-1)  # (T,P,n,n)
+    D = np.concatenate([D, D.transpose(0, 1, 3, 2)], axis=1).reshape(-1, n, n)  # both ways
+    walks = len(starts)
+    which = np.repeat(np.arange(len(D)), walks)
     start = np.tile(starts, len(D))
     rows = np.arange(len(which))
     taken = np.zeros((len(which), n))
@@ -106,7 +125,7 @@ def greedy_distance(a: np.ndarray, b: np.ndarray) -> float:
         j = np.argmin(d, axis=1)
         total += weights[k] * d[rows, j]
         taken[rows, j] = np.inf
-    return float(total.min() / weights.sum())
+    return total.reshape(T, -1).min(axis=1) / weights.sum()
 
 
 @dataclass(frozen=True)

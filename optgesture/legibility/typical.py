@@ -37,7 +37,7 @@ from scipy.spatial import ConvexHull
 
 from optgesture.legibility.candidates import Candidate, _catalog_shapes
 from optgesture.legibility.reading import _seen
-from optgesture.legibility.recognize import EPSILON, cloud
+from optgesture.legibility.recognize import batch_distance, cloud
 from optgesture.legibility.viewers import camera
 from optgesture.legibility.viewpoint import (
     View,
@@ -45,6 +45,7 @@ from optgesture.legibility.viewpoint import (
     _digest,
     _directions,
     _remember,
+    cached_view,
 )
 
 __all__ = ["TIE", "Typical", "typical_view"]
@@ -76,40 +77,6 @@ class Typical(View):
     """
 
     nearest: str
-
-
-def batch_distance(a: np.ndarray, templates: np.ndarray, step: int | None = None) -> np.ndarray:
-    """$P's greedy distance of one cloud to many templates, as ``greedy_distance`` each.
-
-    Args:
-        a: (n, 2) a cloud.
-        templates: (T, P, n, 2) each template's clouds at P phases.
-        step: walks start at every ``step``-th point (default: every point, as the
-            recognizer; :data:`STEP`, about sqrt(n) starts, is $P's own choice).
-
-    Returns:
-        (T,) each template's distance, the best over its phases [RMS radii].
-
-    """
-    T, P, n = templates.shape[:3]
-    if step is None:
-        step = max(1, int(np.floor(n ** (1.0 - EPSILON))))
-    starts = np.arange(0, n, step)
-    D = np.linalg.norm(a[None, None, :, None] - templates[:, :, None, :], axis=-1)  # (T,P,n,n)
-    D = np.concatenate([D, D.transpose(0, 1, 3, 2)], axis=1).reshape(-1, n, n)  # both ways
-    walks = len(starts)
-    which = np.repeat(np.arange(len(D)), walks)
-    start = np.tile(starts, len(D))
-    rows = np.arange(len(which))
-    taken = np.zeros((len(which), n))
-    total = np.zeros(len(which))
-    weights = 1.0 - np.arange(n) / n
-    for k in range(n):
-        d = D[which, (start + k) % n] + taken
-        j = np.argmin(d, axis=1)
-        total += weights[k] * d[rows, j]
-        taken[rows, j] = np.inf
-    return total.reshape(T, -1).min(axis=1) / weights.sum()
 
 
 def _camera_of(toward: np.ndarray) -> np.ndarray:
@@ -234,12 +201,7 @@ def typical_view(mesh: trimesh.Trimesh, toward: np.ndarray, exclude: str | None 
     toward = np.asarray(toward, float) / np.linalg.norm(toward)
     digest = _digest(mesh)
     key = (digest, toward.tobytes(), exclude)
-    if key not in _CACHE:
-        view = _typical_view(mesh, toward, exclude, digest)
-        for a in (view.direction, view.rotation):
-            a.flags.writeable = False  # shared by every caller
-        _remember(_CACHE, key, view)
-    return _CACHE[key]
+    return cached_view(_CACHE, key, lambda: _typical_view(mesh, toward, exclude, digest))
 
 
 def _typical_view(

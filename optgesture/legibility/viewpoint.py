@@ -18,7 +18,9 @@ from __future__ import annotations
 
 import functools
 import hashlib
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TypeVar
 
 import numpy as np
 import trimesh
@@ -184,11 +186,24 @@ _FIXED: dict[tuple, _Fixed] = {}
 CACHE_SIZE = 64
 
 
+V = TypeVar("V")  # a view (View, Typical)
+
+
 def _remember(cache: dict, key: tuple, value: object) -> None:
     """Keep a value, dropping the oldest once the cache holds :data:`CACHE_SIZE`."""
     if len(cache) >= CACHE_SIZE:
         cache.pop(next(iter(cache)))
     cache[key] = value
+
+
+def cached_view(cache: dict, key: tuple, make: Callable[[], V]) -> V:
+    """A view kept in ``cache`` under ``key`` (made by ``make`` once), its arrays read-only."""
+    if key not in cache:
+        view = make()
+        for a in (view.direction, view.rotation):
+            a.flags.writeable = False  # shared by every caller
+        _remember(cache, key, view)
+    return cache[key]
 
 
 def _fixed(mesh: trimesh.Trimesh, exclude: str | None, digest: str) -> _Fixed:
@@ -219,12 +234,7 @@ def best_view(mesh: trimesh.Trimesh, toward: np.ndarray, exclude: str | None = N
     toward = np.asarray(toward, float) / np.linalg.norm(toward)
     digest = _digest(mesh)
     key = (digest, toward.tobytes(), exclude)
-    if key not in _CACHE:
-        view = _best_view(mesh, toward, exclude, digest)
-        for a in (view.direction, view.rotation):
-            a.flags.writeable = False  # shared by every caller
-        _remember(_CACHE, key, view)
-    return _CACHE[key]
+    return cached_view(_CACHE, key, lambda: _best_view(mesh, toward, exclude, digest))
 
 
 def _best_view(
