@@ -291,7 +291,7 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
             robot.nv,
         )
         initial = None
-    path, timed, report = solve_with_retries(
+    path, timed, report, checked = solve_with_retries(
         loaded, robot, goals, step, image, sight, initial, samples.stops, guide
     )
     target_times = timed.knot_times[path.knot_of_tuple]
@@ -313,8 +313,8 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
             metrics["viewpoint_nearest"] = view.nearest
     checks = list(report.checks) + timing_checks(s.timing, plan, target_times, timed)
     if s.verify.collisions != "off":
-        with stage("collisions"):
-            check, found = verify_collisions(
+        with stage("collisions"):  # unless solve_with_retries checked this trajectory already
+            check, found = checked or verify_collisions(
                 robot, timed.times, timed.positions, s.verify.collisions, s.verify.collision_rate
             )
         checks.append(check)

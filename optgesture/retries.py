@@ -21,6 +21,7 @@ from optgesture.optimize.avoid import avoid_collisions
 from optgesture.optimize.sequential import plan_sequential
 from optgesture.optimize.solve import JointPath, optimize
 from optgesture.optimize.transitions import PhaseGuide
+from optgesture.report import Check
 from optgesture.robot.model import Robot
 from optgesture.spec import LoadedSpec
 from optgesture.spec.schema import OptimizationSpec
@@ -33,6 +34,8 @@ log = logging.getLogger(__name__)
 
 
 MAX_ATTEMPTS = 3
+#: A trajectory's collision check and its metrics, as :func:`verify_collisions` returns them.
+Collisions = tuple[Check, dict[str, float]]
 #: [m] the least distance a re-solve keeps the convex proxies apart when their margin held a
 #: target off (iCub's hands, whose hulls take in the fingers, 100 mm apart on its 0.10 m ball)
 MIN_COLLISION_DISTANCE = 0.005
@@ -48,7 +51,7 @@ def solve_with_retries(
     initial: np.ndarray | None = None,
     stops: tuple[int, ...] = (),
     guide: PhaseGuide | None = None,
-) -> tuple[JointPath, TimedPath, Report]:
+) -> tuple[JointPath, TimedPath, Report, Collisions | None]:
     """Optimize, retime, verify; re-solve while what failed between knots can be tightened.
 
     The optimizer constrains the knots; the path between them (a C2 cubic through the knots)
@@ -65,6 +68,12 @@ def solve_with_retries(
     which holds the other arms at its initial guess). ``stops`` are the tuples at which the
     hands stop (a traced contour's corners, see :func:`optgesture.timing.phases.with_phases`).
     ``guide`` is the phases' guide (:mod:`optgesture.optimize.transitions`), or None.
+
+    Returns:
+        The path, the trajectory, its verification, and the trajectory's collision check
+        (:func:`optgesture.verify.verify_collisions`) when it was run here (with ``stops``:
+        see :func:`_unless_stops_collide`), else None.
+
     """
     opt = loaded.spec.optimization
     phases = loaded.spec.timing.phases
@@ -145,15 +154,16 @@ def solve_with_retries(
         )
         opt = opt.model_copy(update=update)
         previous = path.angles
+    collisions = None
     if stops and loaded.spec.verify.collisions != "off":
         with stage("collisions"):
-            timed, report = _unless_stops_collide(
+            timed, report, collisions = _unless_stops_collide(
                 loaded, robot, goals, path, opt, image, timed, report
             )
     path.stats["attempts"] = attempts
     path.stats["total_iterations"] = sum(a["iterations"] for a in attempts)
     path.stats["total_solve_time"] = sum(a["solve_time"] for a in attempts)
-    return path, timed, report
+    return path, timed, report, collisions
 
 
 def _retime_and_verify(
@@ -223,25 +233,22 @@ def _unless_stops_collide(
     image: ImageTerm | None,
     timed: TimedPath,
     report: Report,
-) -> tuple[TimedPath, Report]:
+) -> tuple[TimedPath, Report, Collisions]:
     """The stroke timed with its corner stops, unless they collide and the one-piece path not.
 
     Each piece between corner stops is a spline of its own, a little off the path that the
     collision avoidance kept clear; when the pieces collide (NAO's hands, one after the other
-    at a small box), the path is timed in one piece, as the avoidance saw it.
+    at a small box), the path is timed in one piece, as the avoidance saw it. The collision
+    check of the trajectory returned comes with it (the pipeline does not run it again).
     """
     v = loaded.spec.verify
-    check, _ = verify_collisions(
-        robot, timed.times, timed.positions, v.collisions, v.collision_rate
-    )
-    if check.passed:
-        return timed, report
+    checked = verify_collisions(robot, timed.times, timed.positions, v.collisions, v.collision_rate)
+    if checked[0].passed:
+        return timed, report, checked
     smooth, smooth_report = _retime_and_verify(loaded, robot, goals, path, opt, image)
-    again, _ = verify_collisions(
-        robot, smooth.times, smooth.positions, v.collisions, v.collision_rate
-    )
-    if not again.passed:
-        return timed, report
+    again = verify_collisions(robot, smooth.times, smooth.positions, v.collisions, v.collision_rate)
+    if not again[0].passed:
+        return timed, report, checked
     log.info("%s: the corner stops' pieces collide; the stroke is timed without them", loaded.name)
     path.stats["corner_stops_dropped"] = True
-    return smooth, smooth_report
+    return smooth, smooth_report, again

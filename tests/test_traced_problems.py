@@ -95,3 +95,25 @@ def test_pr2_box_close_traced_keeps_the_forearms_off_the_base(tmp_path):
     avoidance from rest left the left forearm 22 mm inside the base's hull)."""
     result, doc = _traced(tmp_path, "pr2_box_close")
     assert doc["verified"], [c.detail for c in result.report.failures]
+
+
+def test_a_trajectory_with_corner_stops_is_checked_for_collisions_once(tmp_path, monkeypatch):
+    """The corner stops' own collision check (to time without them if they collide) is the
+    one the result reports: the mesh check is not run a second time on the same samples."""
+    import optgesture.pipeline as pipeline
+    import optgesture.retries as retries
+
+    seen = []
+    original = retries.verify_collisions
+
+    def counted(robot, times, positions, *args, **kwargs):
+        seen.append(len(times))
+        return original(robot, times, positions, *args, **kwargs)
+
+    monkeypatch.setattr(retries, "verify_collisions", counted)
+    monkeypatch.setattr(pipeline, "verify_collisions", counted)
+    result, doc = _traced(tmp_path, "pr2_box_outline")
+    assert result.samples.stops and doc["verified"]
+    assert len(seen) == 1 and seen[0] == len(doc["times"])
+    (check,) = [c for c in result.report.checks if c.name == "collisions"]
+    assert check.passed and result.report.metrics["min_distance_arm_arm_m"] > 0
