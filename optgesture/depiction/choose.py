@@ -18,7 +18,7 @@ import numpy as np
 from optgesture.shapes.sampling import view_basis
 
 from .assign import assign, together
-from .contours import contours
+from .contours import Contour, contours
 from .enclose import enclose
 from .strokes import DepictionError, Scene, Strokes
 from .trace import trace
@@ -30,23 +30,24 @@ TRACE_COVERS = 0.9
 TRACE_WIDER = 2.0
 
 
-def _shape(scene: Scene) -> tuple[str, float]:
+def _shape(scene: Scene, outer: Contour) -> tuple[str, float]:
     """The silhouette's size as seen, and its depth, in a few words; and its width [m]."""
     side, up, _ = view_basis(scene.view, scene.up)
-    p = contours(scene)[0].points
+    p = outer.points
     width, height = float(np.ptp(p @ side)), float(np.ptp(p @ up))
     depth = float(np.ptp(np.asarray(scene.mesh.vertices) @ scene.view))
     text = f"{width * 1000:.0f} x {height * 1000:.0f} mm seen, {depth * 1000:.0f} mm deep"
     return text, width
 
 
-def together_share(scene: Scene, hands: str = "auto") -> float:
+def together_share(scene: Scene, hands: str = "auto", outer: Contour | None = None) -> float:
     """The share of the outer contour the hands draw at the same time (0..1; 0: they cannot).
 
     ``alternate`` (one hand after the other) closes any contour, so it is what the hands draw
     *together* (``rotate`` or ``mirror``) that says whether the object is wide enough to trace.
+    ``outer``: the scene's outer contour, when the caller has it already.
     """
-    outer = contours(scene)[0]
+    outer = contours(scene)[0] if outer is None else outer
     best = 0.0
     for way in ("rotate", "mirror") if hands == "auto" else (hands,):
         try:
@@ -64,21 +65,24 @@ def decide(scene: Scene, hands: str = "auto") -> tuple[Strokes, str]:
         DepictionError: a degenerate silhouette, or neither technique can depict it.
 
     """
-    shape, width = _shape(scene)
+    seen = contours(scene)  # once: a torus's silhouette takes 40 ms
+    shape, width = _shape(scene, seen[0])
     if scene.n_hands == 1:
-        return trace(scene, hands), f"{shape}; one hand: it traces the outline"
+        return trace(scene, hands, seen=seen), f"{shape}; one hand: it traces the outline"
     if hands == "alternate":
-        return trace(scene, hands), f"{shape}; depiction.hands alternate: the hands trace it"
-    share = together_share(scene, hands)
+        why = f"{shape}; depiction.hands alternate: the hands trace it"
+        return trace(scene, hands, seen=seen), why
+    share = together_share(scene, hands, seen[0])
     if share >= TRACE_COVERS:
-        return trace(scene, hands), f"{shape}; the hands trace {share:.0%} of its outline together"
+        why = f"{shape}; the hands trace {share:.0%} of its outline together"
+        return trace(scene, hands, seen=seen), why
     short = f"the hands can trace only {share:.0%} of its outline together"
     if width >= TRACE_WIDER * scene.separation:
-        return trace(scene, hands), (
+        return trace(scene, hands, seen=seen), (
             f"{shape}; {short}, but it is {width / scene.separation:.1f} x their separation "
             "wide: they trace it one after the other"
         )
-    strokes = enclose(scene, hands)
+    strokes = enclose(scene, hands, seen=seen)
     return strokes, (
         f"{shape}; {short} (less than {TRACE_COVERS:.0%}, {scene.separation * 1000:.0f} mm "
         f"apart at least) and it is narrower than {TRACE_WIDER:g} x that: they show its size"

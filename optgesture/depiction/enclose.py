@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .contours import contours
+from .contours import Contour, contours
 from .strokes import DepictionError, Scene, Stroke, Strokes, resample_stroke
 
 #: Half the height of each hand's stroke along the side, as a share of the silhouette height.
@@ -34,12 +34,13 @@ def axes(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     return side, up if up @ scene.up >= 0 else -up
 
 
-def enclose(scene: Scene, hands: str = "auto") -> Strokes:
+def enclose(scene: Scene, hands: str = "auto", *, seen: list[Contour] | None = None) -> Strokes:
     """Both hands at the sides of the silhouette's widest point, palms facing each other.
 
     Args:
         scene: the object, viewer and hands (object frame); two hands.
         hands: ignored (the hands are placed, not assigned).
+        seen: the scene's contours (:func:`contours`), when the caller has them already.
 
     Raises:
         DepictionError: not two hands, a degenerate silhouette, or an object wider than the
@@ -49,7 +50,7 @@ def enclose(scene: Scene, hands: str = "auto") -> Strokes:
     del hands
     if scene.n_hands != 2:
         raise DepictionError(f"enclose needs two hands; the robot has {scene.n_hands}")
-    outer = contours(scene)[0]
+    outer = (contours(scene) if seen is None else seen)[0]
     side, up = axes(scene)
     p = outer.points
     across, height = p @ side, p @ up

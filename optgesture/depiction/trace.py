@@ -9,17 +9,18 @@ draw; the palms face into the contour.
 from __future__ import annotations
 
 from .assign import assign
-from .contours import contours
+from .contours import Contour, contours
 from .strokes import Scene, Strokes
 
 
-def trace(scene: Scene, hands: str = "auto") -> Strokes:
+def trace(scene: Scene, hands: str = "auto", *, seen: list[Contour] | None = None) -> Strokes:
     """The silhouette's contours, traced by the hands.
 
     Args:
         scene: the object, viewer and hands (object frame).
         hands: how two hands share a contour: ``auto``, ``rotate``, ``mirror`` or
             ``alternate``.
+        seen: the scene's contours (:func:`contours`), when the caller has them already.
 
     Returns:
         The strokes: per hand, one stroke per contour (outer first, then the holes), two
@@ -29,7 +30,7 @@ def trace(scene: Scene, hands: str = "auto") -> Strokes:
         DepictionError: a degenerate silhouette, or no assignment keeps the hands apart.
 
     """
-    items = contours(scene)
+    items = contours(scene) if seen is None else seen
     strokes, way = assign(items, scene, hands)
     holes = sum(c.hole for c in items)
     what = "the outline" + (f" and {holes} hole{'s' * (holes > 1)}" if holes else "")
