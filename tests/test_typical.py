@@ -232,3 +232,21 @@ def test_the_points_keep_the_identifiable_view():
     obj, view, audience = _oriented("points")
     expected = best_view(obj.mesh, audience.direction, exclude="box")
     assert not isinstance(view, ty.Typical) and _same(view, expected)
+
+
+def test_manual_tuples_sample_points_so_keep_the_identifiable_view():
+    """Manual goals.tuples select the points technique (the samples they index), and so the
+    points' view search, even with no sampling.mode: the sampler and the view agree."""
+    data = {
+        "robot": "pr2",
+        "object": {"primitive": "box", "size": 0.3},
+        "sampling": {"n": 4},
+        "goals": {"tuples": [[0, 1], [2, 3]]},
+    }
+    loaded = spec_from_dict(data, source="box.yaml")
+    assert loaded.spec.technique == "points"
+    robot = resolve_robot(loaded)
+    obj = place_object(loaded, robot)
+    audience = audience_of(loaded, robot, obj)
+    _, view = orient_object(loaded, obj, audience)
+    assert not isinstance(view, ty.Typical)

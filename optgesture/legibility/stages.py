@@ -41,9 +41,7 @@ def orient_object(
     fixed = s.object.rotation_deg is not None or s.object.keyframes is not None
     if fixed or s.legibility.viewpoint != "auto":
         return obj, None
-    search = (
-        typical_view if s.depiction.resolved(s.sampling.mode) in STROKE_TECHNIQUES else best_view
-    )
+    search = typical_view if s.technique in STROKE_TECHNIQUES else best_view
     view = search(obj.mesh, audience.direction, exclude=s.object.primitive)
     T = obj.T_base_object.copy()
     T[:3, :3] = view.rotation @ T[:3, :3]
