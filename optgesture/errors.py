@@ -222,3 +222,16 @@ class FolderLockedError(OptGestureError):
 
 class OutputWriteError(OptGestureError):
     """A batch's outputs cannot be written (a full disk); the finished problems are kept."""
+
+
+class DurationError(SpecError):
+    """A requested duration is shorter than the timing profile can do within its limits.
+
+    Attributes:
+        shortest: the shortest duration the profile can do [s].
+
+    """
+
+    def __init__(self, source: str, key: str, reason: str, shortest: float) -> None:
+        self.shortest = shortest
+        super().__init__(source, key, reason)

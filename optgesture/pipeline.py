@@ -47,6 +47,7 @@ from optgesture.spec import LoadedSpec, load_spec, spec_from_dict
 from optgesture.stopwatch import recording, stage
 from optgesture.timing import TimedPath
 from optgesture.timing.checks import stroke_interval, timing_checks
+from optgesture.timing.comfort import comfort_metrics, comfort_of
 from optgesture.timing.phases import Schedule, schedule
 from optgesture.timing.smoothness import trajectory_jerk
 from optgesture.verify import Report, verify_collisions
@@ -248,7 +249,8 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
         K = s.optimization.knots or goals.n_tuples  # the stroke's
         step = None
         if s.timing.duration is not None:
-            step = robot.velocity_limits * s.timing.duration / max(K - 1, 1)
+            v = robot.velocity_limits * comfort_of(s.timing, robot.config.comfort)[0]
+            step = v * s.timing.duration / max(K - 1, 1)
         K_all, _, kt = knot_layout(s.optimization, goals.n_tuples, s.timing.phases)
         image = None
         leg = s.legibility
@@ -292,7 +294,16 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
         )
         initial = None
     path, timed, report, checked = solve_with_retries(
-        loaded, robot, goals, step, image, sight, initial, samples.stops, guide
+        loaded,
+        robot,
+        goals,
+        step,
+        image,
+        sight,
+        initial,
+        samples.stops,
+        guide,
+        samples.drawn(goals.indices),
     )
     target_times = timed.knot_times[path.knot_of_tuple]
     with stage("legibility"):  # the schedule: what is said when
@@ -305,6 +316,15 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
         )
     metrics = dict(report.metrics)
     metrics.update({f"{k}_s": v for k, v in plan.phases.items()})
+    metrics.update(
+        comfort_metrics(
+            timed.velocities,
+            timed.accelerations,
+            robot.velocity_limits,
+            robot.acceleration_limits,
+            comfort_of(s.timing, robot.config.comfort),
+        )
+    )
     if view is not None:
         metrics.update(
             viewpoint_score=view.score, viewpoint_area=view.area, viewpoint_distinct=view.distinct

@@ -15,6 +15,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from optgesture.errors import DurationError
 from optgesture.goals import GoalSet
 from optgesture.legibility.cost import ImageTerm
 from optgesture.optimize.avoid import avoid_collisions
@@ -27,6 +28,8 @@ from optgesture.spec import LoadedSpec
 from optgesture.spec.schema import OptimizationSpec
 from optgesture.stopwatch import stage
 from optgesture.timing import TimedPath, retime
+from optgesture.timing.comfort import comfort_of
+from optgesture.timing.human import human_timing
 from optgesture.timing.phases import stopping, with_phases
 from optgesture.verify import Report, verify, verify_collisions
 
@@ -51,6 +54,7 @@ def solve_with_retries(
     initial: np.ndarray | None = None,
     stops: tuple[int, ...] = (),
     guide: PhaseGuide | None = None,
+    drawing: np.ndarray | None = None,
 ) -> tuple[JointPath, TimedPath, Report, Collisions | None]:
     """Optimize, retime, verify; re-solve while what failed between knots can be tightened.
 
@@ -68,6 +72,8 @@ def solve_with_retries(
     which holds the other arms at its initial guess). ``stops`` are the tuples at which the
     hands stop (a traced contour's corners, see :func:`optgesture.timing.phases.with_phases`).
     ``guide`` is the phases' guide (:mod:`optgesture.optimize.transitions`), or None.
+    ``drawing`` (M, n): whether each hand draws at each tuple (the human profile's pace
+    follows the hands that draw), or None.
 
     Returns:
         The path, the trajectory, its verification, and the trajectory's collision check
@@ -116,7 +122,7 @@ def solve_with_retries(
                         extra=sight,
                         guide=guide,
                     )
-        timed, report = _retime_and_verify(loaded, robot, goals, path, opt, image, stops)
+        timed, report = _retime_and_verify(loaded, robot, goals, path, opt, image, stops, drawing)
         attempts.append(
             {
                 "separation_margin": opt.separation_margin,
@@ -158,7 +164,7 @@ def solve_with_retries(
     if stops and loaded.spec.verify.collisions != "off":
         with stage("collisions"):
             timed, report, collisions = _unless_stops_collide(
-                loaded, robot, goals, path, opt, image, timed, report
+                loaded, robot, goals, path, opt, image, timed, report, drawing
             )
     path.stats["attempts"] = attempts
     path.stats["total_iterations"] = sum(a["iterations"] for a in attempts)
@@ -174,12 +180,15 @@ def _retime_and_verify(
     opt: OptimizationSpec,
     image: ImageTerm | None = None,
     stops: tuple[int, ...] = (),
+    drawing: np.ndarray | None = None,
 ) -> tuple[TimedPath, Report]:
     s = loaded.spec
     v, a = robot.velocity_limits, robot.acceleration_limits
     kt = path.knot_of_tuple
     held = tuple(int(kt[m]) for m in stops)
-    if s.timing.phases:
+    if s.timing.profile == "human":
+        timed = _human(loaded, robot, path, held, drawing)
+    elif s.timing.phases:
         timed, _ = with_phases(
             path.angles,
             int(kt[0]),
@@ -224,6 +233,54 @@ def _retime_and_verify(
     return timed, report
 
 
+def _human(
+    loaded: LoadedSpec,
+    robot: Robot,
+    path: JointPath,
+    held: tuple[int, ...],
+    drawing: np.ndarray | None,
+) -> TimedPath:
+    """The path timed by the human profile within the comfort limits.
+
+    Args:
+        loaded: the spec.
+        robot: the robot.
+        path: the optimized knots.
+        held: the stroke knots where the hands stop.
+        drawing: (M, n) whether each hand draws at each tuple, or None (all draw).
+
+    Raises:
+        DurationError: ``timing.duration`` is shorter than the profile can do (the spec's
+            file named).
+
+    """
+    s = loaded.spec
+    cv, ca = comfort_of(s.timing, robot.config.comfort)
+    X, kt = path.angles, path.knot_of_tuple
+    first, last = (int(kt[0]), int(kt[-1])) if s.timing.phases else (0, len(X) - 1)
+    knots_drawing = None
+    if drawing is not None:  # per knot; a phase's knots (not read) draw
+        knots_drawing = np.ones((len(X), robot.n_effectors), bool)
+        knots_drawing[kt] = drawing
+    try:
+        timed, _ = human_timing(
+            X,
+            first,
+            last,
+            held,
+            cv * robot.velocity_limits,
+            ca * robot.acceleration_limits,
+            robot.effector_positions,
+            knots_drawing,
+            s.timing.duration,
+            s.timing.rate,
+            s.timing.interpolation,
+        )
+    except DurationError as exc:
+        raise DurationError(loaded.source, exc.key, exc.reason, exc.shortest) from None
+    return timed
+
+
 def _unless_stops_collide(
     loaded: LoadedSpec,
     robot: Robot,
@@ -233,6 +290,7 @@ def _unless_stops_collide(
     image: ImageTerm | None,
     timed: TimedPath,
     report: Report,
+    drawing: np.ndarray | None = None,
 ) -> tuple[TimedPath, Report, Collisions]:
     """The stroke timed with its corner stops, unless they collide and the one-piece path not.
 
@@ -245,7 +303,9 @@ def _unless_stops_collide(
     checked = verify_collisions(robot, timed.times, timed.positions, v.collisions, v.collision_rate)
     if checked[0].passed:
         return timed, report, checked
-    smooth, smooth_report = _retime_and_verify(loaded, robot, goals, path, opt, image)
+    smooth, smooth_report = _retime_and_verify(
+        loaded, robot, goals, path, opt, image, drawing=drawing
+    )
     again = verify_collisions(robot, smooth.times, smooth.positions, v.collisions, v.collision_rate)
     if not again[0].passed:
         return timed, report, checked

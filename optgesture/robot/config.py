@@ -96,6 +96,19 @@ class LimitsConfig(_Strict):
     acceleration_scale: Annotated[float, Field(ge=0.01, le=1)] = 1.0
 
 
+class ComfortConfig(_Strict):
+    """The share of the hardware limits a gesture keeps within (the ``human`` timing profile).
+
+    Attributes:
+        velocity: of every joint's velocity limit, (0, 1].
+        acceleration: of every joint's acceleration limit, (0, 1].
+
+    """
+
+    velocity: Annotated[float, Field(gt=0, le=1)] = 0.5
+    acceleration: Annotated[float, Field(gt=0, le=1)] = 0.5
+
+
 class DynamicsConfig(_Strict):
     """What the arm motors must supply, for the effort check (:mod:`optgesture.robot.dynamics`).
 
@@ -237,6 +250,7 @@ class RobotConfig(_Strict):
         locked: values of joints that are not part of any arm [rad or m]; others at neutral.
         rest: rest posture of the arm joints [rad]; joints not listed rest at 0 (clipped).
         limits: velocity and acceleration limits.
+        comfort: the share of those limits the ``human`` timing profile keeps within.
         gesture_space: default placement and size of gestures.
         sagittal: the left/right symmetry plane.
         min_effector_distance: default minimum distance between end-effectors [m].
@@ -258,6 +272,7 @@ class RobotConfig(_Strict):
     locked: dict[str, Joint] = {}
     rest: dict[str, Joint] = {}
     limits: LimitsConfig = LimitsConfig()
+    comfort: ComfortConfig = ComfortConfig()
     gesture_space: GestureSpaceConfig
     sagittal: SagittalConfig = SagittalConfig()
     min_effector_distance: Distance = 0.08

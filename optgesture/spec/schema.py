@@ -315,6 +315,24 @@ class WordSpec(_Strict):
     end: Onset
 
 
+Fraction = Annotated[float, Field(gt=0, le=1), _NO_BOOL]  # a share of a limit, in (0, 1]
+
+
+class ComfortSpec(_Strict):
+    """The share of the hardware limits the human timing profile keeps within.
+
+    Attributes:
+        velocity: of every joint's velocity limit, (0, 1]; default: the robot config's
+            ``comfort.velocity``.
+        acceleration: of every joint's acceleration limit, (0, 1]; default: the robot
+            config's ``comfort.acceleration``.
+
+    """
+
+    velocity: Fraction | None = None
+    acceleration: Fraction | None = None
+
+
 class TimingSpec(_Strict):
     """Retiming of the joint path, its phases, and their timing from speech.
 
@@ -335,6 +353,12 @@ class TimingSpec(_Strict):
             little past the knots, which the re-solves of ``optgesture.pipeline`` correct) or
             ``pchip`` (shape-preserving, C1: no joint leaves the range of its neighbouring
             knots, but gestures took 65% longer on 15 test problems).
+        profile: how the path is timed: ``human`` (the stroke at the two-thirds power law,
+            rest to rest between corner stops, the phases minimum-jerk, within the comfort
+            limits: :mod:`optgesture.timing.human`) or ``optimal`` (time-optimal at the
+            hardware limits, TOPP-RA: :mod:`optgesture.timing.retime`).
+        comfort: the share of the hardware limits the ``human`` profile keeps within
+            (default: the robot config's ``comfort``).
 
     """
 
@@ -347,6 +371,8 @@ class TimingSpec(_Strict):
     stroke_budget: Seconds | None = None
     interpolation: Literal["cubic", "pchip"] = "cubic"
     rate: Annotated[float, Field(ge=100.0, le=2000.0), _NO_BOOL] = 200.0
+    profile: Literal["human", "optimal"] = "optimal"
+    comfort: ComfortSpec = ComfortSpec()
 
 
 class VerifySpec(_Strict):

@@ -1,0 +1,276 @@
+"""The human timing profile: the stroke at the two-thirds power law, the phases minimum-jerk.
+
+The joint path is the one TOPP-RA times (the spline through the knots,
+:func:`optgesture.timing.path.joint_spline`); only its timing differs
+(:mod:`optgesture.timing.clock`):
+
+- the **stroke**, cut at its corner stops into pieces each from rest to rest, moves the hands
+  at ``v = k kappa^(-1/3)`` along their paths (the two-thirds power law, Lacquaniti et al.
+  1983): slow in the bends, faster on the straights. The hands' paths come from forward
+  kinematics on dense samples of the joint path; their curvature ``kappa`` is clipped to
+  ``[1, 20] / size`` (``size``: the largest extent of a hand's stroke, so a straight moves as
+  a circle as wide as the stroke, and a corner does not stop the hand) and smoothed over
+  :data:`SMOOTHING` of the piece. The hands that draw set the pace (a hand holding still
+  while the other draws does not); mirrored hands draw alike. The gain ``k`` rises from rest
+  and falls back to it over :data:`RAMP` of each piece (:func:`optgesture.timing.minjerk.
+  plateau`), and is the same on every piece: one tempo. The hands hold still for
+  :data:`HOLD` at each corner stop.
+- the **preparation** and the **retraction** run minimum-jerk (Flash and Hogan, 1985) along
+  the joint path's arc length, each joint measured in its velocity limit: a bell of speed.
+  (Minimum jerk along the hands' arc length instead took the PR2's ball 3.6 s for each phase,
+  1.9 s in joint space, TOPP-RA 1.5 s: where a phase path bends in joint space near the
+  stroke, the hands slow little while the wrists turn fast.)
+
+Every phase takes the shortest duration within the (comfort) limits on dense samples, closed
+form since velocities scale with ``1 / T`` and accelerations with ``1 / T^2``; a requested
+stroke duration is met exactly by choosing ``k``, or is refused (:class:`DurationError`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.ndimage import gaussian_filter1d
+
+from optgesture.errors import DurationError
+from optgesture.stopwatch import timed
+from optgesture.timing.clock import ClockedPath, clocked
+from optgesture.timing.minjerk import inverse
+from optgesture.timing.path import joint_spline, knot_parameters
+from optgesture.timing.retime import TimedPath, _frozen, _sample_times
+
+#: Hold at a corner stop [s]: long enough to read as a stop (20 samples at 200 Hz), short
+#: against a piece of a traced outline (0.4 to 1 s).
+HOLD = 0.1
+#: Share of a stroke piece over which the speed rises from rest (and falls back) [-].
+RAMP = 0.3
+#: Exponent of the curvature in the hands' pace: v = k kappa^(-1/3) [-].
+POWER_LAW = 1.0 / 3.0
+#: The curvature is clipped to this range, times 1 / the stroke's size [-].
+CURVATURE_RANGE = (1.0, 20.0)
+#: Gaussian smoothing of the log curvature, its sigma a share of the piece's samples [-].
+SMOOTHING = 0.02
+#: Dense samples of a path per knot interval, and the fewest of a path [-].
+SAMPLES_PER_INTERVAL, MIN_SAMPLES = 32, 257
+#: Relative margin on the shortest duration, so the output's samples keep the limits [-].
+MARGIN = 1e-4
+#: Relative tolerance on a requested duration below the shortest [-].
+DURATION_TOLERANCE = 1e-6
+
+Hands = Callable[[np.ndarray], np.ndarray]
+
+
+@dataclass(frozen=True)
+class _Piece:
+    """One rest-to-rest motion (``path``) or a stillness at ``still``, for ``duration`` [s]."""
+
+    duration: float
+    path: ClockedPath | None = None
+    still: np.ndarray | None = None
+    params: np.ndarray | None = None  # the knots' path parameters (None: a hold)
+
+
+class _Timeline:
+    """Consecutive pieces as one trajectory ``traj(t, order)``."""
+
+    def __init__(self, pieces: list[_Piece], offsets: np.ndarray, nv: int) -> None:
+        self.pieces, self.offsets, self.nv = pieces, offsets, nv
+        self.duration = float(offsets[-1] + pieces[-1].duration)
+
+    def __call__(self, t: np.ndarray, order: int = 0) -> np.ndarray:
+        t = np.clip(np.atleast_1d(np.asarray(t, float)), 0.0, self.duration)
+        which = np.searchsorted(self.offsets, t, side="right") - 1
+        which = np.clip(which, 0, len(self.pieces) - 1)
+        out = np.zeros((len(t), self.nv))
+        for i, p in enumerate(self.pieces):
+            mask = which == i
+            if not mask.any():
+                continue
+            if p.path is None or p.duration <= 0.0:
+                out[mask] = p.still if order == 0 else 0.0
+                continue
+            tau = np.clip((t[mask] - self.offsets[i]) / p.duration, 0.0, 1.0)
+            out[mask] = p.path.state(tau, p.duration)[order]
+        return out
+
+
+def _rate(
+    spline, params: np.ndarray, knots_s: np.ndarray, hands: Hands, drawing: np.ndarray, size: float
+) -> np.ndarray | None:
+    """The power-law clock's rate at ``params``: mean over the drawing hands of |p'| kappa^(1/3).
+
+    None when the hands do not move (the joints alone do: a wrist turning in place).
+    """
+    P = hands(spline(params))
+    d1 = np.gradient(P, params, axis=0, edge_order=2)
+    d2 = np.gradient(d1, params, axis=0, edge_order=2)
+    speed = np.linalg.norm(d1, axis=2)
+    if float(speed.max()) <= 1e-9:
+        return None
+    kappa = np.linalg.norm(np.cross(d1, d2), axis=2) / np.maximum(speed, 1e-12) ** 3
+    lo, hi = CURVATURE_RANGE
+    kappa = np.clip(np.nan_to_num(kappa, nan=hi / size), lo / size, hi / size)
+    sigma = SMOOTHING * len(params)
+    kappa = np.exp(gaussian_filter1d(np.log(kappa), sigma, axis=0, mode="nearest"))
+    j = np.clip(np.searchsorted(knots_s, params, side="right") - 1, 0, len(knots_s) - 2)
+    draws = drawing[j] & drawing[j + 1]  # a hand draws between two knots it draws at
+    draws[~draws.any(axis=1)] = True
+    return (speed * kappa**POWER_LAW * draws).sum(axis=1) / draws.sum(axis=1)
+
+
+def _path(
+    X: np.ndarray,
+    interpolation: str,
+    hands: Hands,
+    drawing: np.ndarray | None,
+    size: float,
+    ramp: float | None,
+    velocity_limits: np.ndarray,
+) -> tuple[ClockedPath | None, np.ndarray]:
+    """A piece's clocked path and its knots' parameters; (None, zeros) if it does not move."""
+    params = knot_parameters(X, None)
+    if params is None:
+        return None, np.zeros(len(X))
+    distinct = np.concatenate(([True], np.diff(params) > 0.0))
+    ss = params[distinct]
+    spline = joint_spline(ss, X[distinct], interpolation, clamped=False)
+    n = max(MIN_SAMPLES, SAMPLES_PER_INTERVAL * (len(ss) - 1) + 1)
+    grid = np.linspace(0.0, 1.0, n)
+    w = None
+    if drawing is not None:  # a stroke piece: the power law
+        w = _rate(spline, grid, ss, hands, drawing[distinct], size)
+    if w is None:  # a phase, or hands that stay (to 1 nm): the joints' arc length in limits
+        w = np.linalg.norm(spline(grid, 1) / velocity_limits, axis=1)
+    return clocked(spline, grid, w, ramp), params
+
+
+def _extent(hands: Hands, X: np.ndarray) -> float:
+    """The largest extent of a hand's positions at the knots ``X`` [m] (1 m if none)."""
+    P = hands(X)
+    size = float(np.linalg.norm(np.ptp(P, axis=0), axis=1).max())
+    return size if size > 1e-6 else 1.0
+
+
+@timed("retime")
+def human_timing(
+    knots: np.ndarray,
+    first: int,
+    last: int,
+    stops: tuple[int, ...],
+    velocity_limits: np.ndarray,
+    acceleration_limits: np.ndarray,
+    hands: Hands,
+    drawing: np.ndarray | None = None,
+    duration: float | None = None,
+    rate: float = 200.0,
+    interpolation: str = "cubic",
+) -> tuple[TimedPath, tuple[float, float]]:
+    """Preparation, stroke (stopping at ``stops``), retraction, timed by the human profile.
+
+    Args:
+        knots: (K, nv) every knot: the preparation's, the stroke's from ``first`` to ``last``,
+            the retraction's [rad]. ``first = 0`` and ``last = K - 1``: a stroke alone.
+        first: index of the stroke's first knot.
+        last: index of the stroke's last knot.
+        stops: stroke knots (``first < k < last``) where the hands stop and hold.
+        velocity_limits: (nv,) the limits to keep (comfort x hardware) [rad/s].
+        acceleration_limits: (nv,) [rad/s^2].
+        hands: the hands' positions (N, n, 3) [m] at joint angles (N, nv).
+        drawing: (K, n) whether each hand draws at each knot (only the stroke's are read), or
+            None: every hand draws.
+        duration: the stroke's duration, holds included [s], or None (the shortest).
+        rate: output rate [Hz].
+        interpolation: the stroke's interpolation (``cubic`` or ``pchip``).
+
+    Returns:
+        The trajectory (``knot_times`` of every knot; ``minimal_duration`` the shortest stroke
+        within the limits, ``requested_duration`` the stroke's) and the stroke's
+        ``(start, end)`` [s].
+
+    Raises:
+        DurationError: ``duration`` is shorter than the profile can do within the limits.
+
+    """
+    X = np.asarray(knots, float)
+    v, a = np.asarray(velocity_limits, float), np.asarray(acceleration_limits, float)
+    n_hands = hands(X[:1]).shape[1]
+    draw = np.ones((len(X), n_hands), bool) if drawing is None else np.asarray(drawing, bool)
+    held = sorted({int(k) for k in stops if first < k < last})
+    cuts = [first, *held, last]
+    size = _extent(hands, X[first : last + 1])
+    strokes = [
+        _path(X[i : j + 1], interpolation, hands, draw[i : j + 1], size, RAMP, v)
+        for i, j in zip(cuts[:-1], cuts[1:], strict=True)
+    ]
+    phases = [_path(X[: first + 1], "cubic", hands, None, size, None, v)]
+    phases.append(_path(X[last:], "cubic", hands, None, size, None, v))
+    # one tempo: each piece's duration in proportion to its clock, the slowest piece's pace
+    lengths = np.array([0.0 if p is None else p.length for p, _ in strokes])
+    pace = max(
+        (p.shortest(v, a) / p.length for p, _ in strokes if p is not None and p.length > 0.0),
+        default=0.0,
+    )
+    holds = HOLD * len(held)
+    moving = pace * float(lengths.sum())
+    shortest = moving + holds
+    if duration is not None:
+        if duration < shortest * (1.0 - DURATION_TOLERANCE):
+            raise DurationError(
+                "<spec>",
+                "timing.duration",
+                f"the human timing profile needs at least {shortest:.3f} s for this stroke "
+                f"within its comfort limits (timing.comfort), {duration:.3f} s was requested",
+                shortest,
+            )
+        pace = (duration - holds) / float(lengths.sum()) if lengths.sum() > 0.0 else 0.0
+    else:
+        pace *= 1.0 + MARGIN
+    pieces = [_piece(*phases[0], X[0], lambda p: p.shortest(v, a) * (1.0 + MARGIN))]
+    for k, (p, params) in enumerate(strokes):
+        pieces.append(_piece(p, params, X[cuts[k]], lambda p: pace * p.length))
+        if k < len(held):
+            pieces.append(_Piece(HOLD, still=X[held[k]]))
+    pieces.append(_piece(*phases[1], X[last], lambda p: p.shortest(v, a) * (1.0 + MARGIN)))
+    offsets = np.cumsum([0.0] + [p.duration for p in pieces[:-1]])
+    traj = _Timeline(pieces, offsets, X.shape[1])
+    times = _sample_times(traj.duration, rate)
+    with_knots = [(p, o) for p, o in zip(pieces, offsets, strict=True) if p.params is not None]
+    # each piece's first knot is the one before's last
+    knot_times = np.concatenate(
+        [_knot_times(*with_knots[0])] + [_knot_times(p, o)[1:] for p, o in with_knots[1:]]
+    )
+    out = TimedPath(
+        times=_frozen(times),
+        positions=_frozen(traj(times, 0)),
+        velocities=_frozen(traj(times, 1)),
+        accelerations=_frozen(traj(times, 2)),
+        knot_times=_frozen(knot_times),
+        duration=traj.duration,
+        minimal_duration=float(shortest),
+        requested_duration=None if duration is None else float(duration),
+        duration_feasible=True,
+        limit_scale=1.0,
+        trajectory=traj,
+    )
+    stroke_start = float(offsets[1])
+    return out, (stroke_start, float(offsets[-1]))
+
+
+def _piece(
+    path: ClockedPath | None, params: np.ndarray, start: np.ndarray, length: Callable
+) -> _Piece:
+    """A motion along ``path`` lasting ``length(path)`` [s], or a stillness at ``start``."""
+    if path is None:
+        return _Piece(0.0, still=start, params=params)
+    return _Piece(float(length(path)), path=path, params=params)
+
+
+def _knot_times(piece: _Piece, offset: float) -> np.ndarray:
+    """When a piece passes its knots [s]."""
+    assert piece.params is not None
+    if piece.path is None:
+        return offset + piece.duration * piece.params
+    tau = inverse(piece.path.knot_shares(piece.params), piece.path.ramp)
+    return offset + piece.duration * tau
