@@ -319,6 +319,8 @@ ROBOT_CASES = [
     ("gesture_space.size", _set("gesture_space", "size", 1e308), "5"),
     ("viewer[0]", _set("viewer", [float("-inf"), 0, 1]), "finite"),
     ("rest.r_elbow_flex_joint", _set("rest", "r_elbow_flex_joint", 1e300), "100"),
+    ("comfort.velocity", _set("comfort", "velocity", 1.5), "less than or equal to 1"),
+    ("comfort.acceleration", _set("comfort", "acceleration", -0.2), "greater than 0"),
 ]
 
 
@@ -343,3 +345,47 @@ def test_robot_config_nan_rest_fails_validate(tmp_path):
     err = re.sub(r"\x1b\[[0-9;?]*[a-zA-Z]", "", result.stderr).strip()
     assert is_one_line(err)
     assert err.startswith(f"error: {robot}: rest.l_shoulder_pan_joint: ")
+
+
+@pytest.mark.parametrize(
+    ("timing", "key"),
+    [
+        ("{profile: fast}", "timing.profile"),
+        ("{comfort: {velocity: 1.5}}", "timing.comfort.velocity"),
+        ("{comfort: {acceleration: 0}}", "timing.comfort.acceleration"),
+    ],
+)
+def test_timing_profile_and_comfort_cli_exit_2(tmp_path, timing, key):
+    from typer.testing import CliRunner
+
+    from optgesture.cli import app
+
+    path = write_yaml(tmp_path, f"object: {{primitive: sphere}}\ntiming: {timing}\n")
+    out = tmp_path / "out"
+    result = CliRunner().invoke(app, ["solve", str(path), "-o", str(out)])
+    assert result.exit_code == 2, result.output
+    err = re.sub(r"\x1b\[[0-9;?]*[a-zA-Z]", "", result.stderr).strip()
+    assert is_one_line(err) and "Traceback" not in err
+    assert err.startswith(f"error: {path}: {key}: ")
+    assert not out.exists() or not any(out.iterdir())
+
+
+def test_a_duration_the_human_profile_cannot_meet_cli_exit_2(tmp_path):
+    from typer.testing import CliRunner
+
+    from optgesture.cli import app
+
+    path = write_yaml(
+        tmp_path,
+        "robot: pr2\nobject: {primitive: sphere, size: 0.3, centre: [0.6, 0.0, 0.79]}\n"
+        "sampling: {n: 8}\ntiming: {profile: human, duration: 0.5}\n",
+    )
+    out = tmp_path / "out"
+    result = CliRunner().invoke(app, ["solve", str(path), "-o", str(out)])
+    assert result.exit_code == 2, result.output
+    err = re.sub(r"\x1b\[[0-9;?]*[a-zA-Z]", "", result.stderr).strip()
+    assert is_one_line(err) and "Traceback" not in err
+    assert err.startswith(f"error: {path}: timing.duration: ")
+    shortest = float(re.search(r"at least ([0-9.]+) s", err).group(1))
+    assert shortest > 0.5 and "timing.comfort" in err
+    assert not out.exists() or not any(out.iterdir())

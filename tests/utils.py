@@ -509,6 +509,24 @@ BAD_INPUTS: tuple[BadInput, ...] = (
         ("out of order",),
     ),
     BadInput(
+        "timing_profile_unknown",
+        SPHERE + "timing: {profile: fast}\n",
+        "timing.profile",
+        ("'human'", "'optimal'", "fast"),
+    ),
+    BadInput(
+        "comfort_velocity_above_one",
+        SPHERE + "timing: {comfort: {velocity: 1.5}}\n",
+        "timing.comfort.velocity",
+        ("less than or equal to 1",),
+    ),
+    BadInput(
+        "comfort_acceleration_zero",
+        SPHERE + "timing: {comfort: {acceleration: 0}}\n",
+        "timing.comfort.acceleration",
+        ("greater than 0",),
+    ),
+    BadInput(
         "stroke_budget_zero",
         SPHERE + "timing: {stroke_budget: 0}\n",
         "timing.stroke_budget",

@@ -1,0 +1,183 @@
+"""The human timing profile on hand-made joint paths of a planar two-link arm.
+
+The arm's hand is at ``(l cos q1 + l cos(q1 + q2), l sin q1 + l sin(q1 + q2), 0)``: its path and
+curvature are known in closed form, so the power law, the limits and the durations are
+checked against figures computed here, not by the profile.
+"""
+
+import numpy as np
+import pytest
+
+from optgesture.errors import DurationError, OptGestureError
+from optgesture.timing.human import HOLD, RAMP, human_timing
+
+L = 0.5  # [m] both links
+V = np.array([2.0, 2.5])  # [rad/s]
+A = np.array([3.0, 4.0])  # [rad/s^2]
+
+
+def hands(q: np.ndarray) -> np.ndarray:
+    """(N, 1, 3) hand positions of the planar arm [m]."""
+    q = np.atleast_2d(q)
+    x = L * np.cos(q[:, 0]) + L * np.cos(q[:, 0] + q[:, 1])
+    y = L * np.sin(q[:, 0]) + L * np.sin(q[:, 0] + q[:, 1])
+    return np.stack([x, y, np.zeros_like(x)], axis=1)[:, None, :]
+
+
+def ik(p: np.ndarray) -> np.ndarray:
+    """Joint angles (elbow down) that put the hand at the planar points ``p`` (N, 2)."""
+    r2 = np.sum(p**2, axis=1)
+    q2 = np.arccos(np.clip((r2 - 2 * L**2) / (2 * L**2), -1, 1))
+    q1 = np.arctan2(p[:, 1], p[:, 0]) - np.arctan2(L * np.sin(q2), L + L * np.cos(q2))
+    return np.stack([q1, q2], axis=1)
+
+
+def ellipse_knots(n: int = 33, a: float = 0.15, b: float = 0.08) -> np.ndarray:
+    """Knots along one turn of an ellipse centred at (0.6, 0.2) [rad]."""
+    t = np.linspace(0.0, 2 * np.pi, n)
+    return ik(np.stack([0.6 + a * np.cos(t), 0.2 + b * np.sin(t)], axis=1))
+
+
+def stroke(knots: np.ndarray, **kw):
+    """The knots timed as a stroke alone (no phases)."""
+    return human_timing(knots, 0, len(knots) - 1, (), V, A, hands, **kw)
+
+
+def hand_kinematics(timed, lo: float, hi: float):
+    """The hand's speed [m/s] and path curvature [1/m] at the output samples in (lo, hi)."""
+    dt = timed.times[1] - timed.times[0]
+    p = hands(timed.positions)[:, 0]
+    v = np.gradient(p, dt, axis=0)
+    acc = np.gradient(v, dt, axis=0)
+    speed = np.linalg.norm(v, axis=1)
+    kappa = np.linalg.norm(np.cross(v, acc), axis=1) / np.maximum(speed, 1e-12) ** 3
+    m = (timed.times > lo) & (timed.times < hi)
+    return speed[m], kappa[m]
+
+
+def test_an_ellipse_follows_the_two_thirds_power_law():
+    timed, (start, end) = stroke(ellipse_knots(), rate=1000.0)
+    # on the plateau between the ramps the gain is constant: log v = log k - 1/3 log kappa
+    span = end - start
+    speed, kappa = hand_kinematics(timed, start + RAMP * span, end - RAMP * span)
+    assert kappa.max() / kappa.min() > 3.0  # the ellipse's bends and flanks are sampled
+    x, y = np.log(kappa), np.log(speed)
+    beta = np.polyfit(x, y, 1)[0]
+    r = np.corrcoef(x, y)[0, 1]
+    assert beta == pytest.approx(-1 / 3, abs=0.03)
+    assert r < -0.98
+
+
+def test_the_stroke_keeps_the_limits_and_reaches_them_on_dense_samples():
+    timed, _ = stroke(ellipse_knots())
+    t = np.linspace(0.0, timed.duration, 20001)
+    v, a = timed.evaluate(t, 1), timed.evaluate(t, 2)
+    share = max(np.max(np.abs(v) / V), np.max(np.abs(a) / A))
+    assert share <= 1.0 + 1e-6
+    assert share >= 0.999  # the shortest duration: a limit is reached
+    assert timed.minimal_duration == pytest.approx(timed.duration, rel=2e-4)
+    # continuous accelerations (no bang-bang): 20 kHz steps change them by < 1% of the peak
+    assert np.max(np.abs(np.diff(a, axis=0))) < 0.01 * np.max(np.abs(a))
+    assert np.allclose(timed.evaluate([0.0, timed.duration], 1), 0.0)
+    assert np.allclose(timed.evaluate([0.0, timed.duration], 2), 0.0, atol=1e-9)
+
+
+def test_a_requested_duration_is_met_exactly_and_the_knots_reached():
+    X = ellipse_knots()
+    shortest = stroke(X)[0].minimal_duration
+    timed, (start, end) = stroke(X, duration=1.7 * shortest)
+    assert end - start == pytest.approx(1.7 * shortest, abs=1e-9)
+    assert timed.duration == pytest.approx(1.7 * shortest, abs=1e-9)
+    assert timed.requested_duration == pytest.approx(1.7 * shortest)
+    np.testing.assert_allclose(timed.evaluate(timed.knot_times), X, atol=1e-9)
+    assert np.all(np.diff(timed.knot_times) > 0)
+
+
+def test_a_duration_too_short_is_refused_with_the_shortest():
+    X = ellipse_knots()
+    shortest = stroke(X)[0].minimal_duration
+    with pytest.raises(DurationError) as info:
+        stroke(X, duration=0.8 * shortest)
+    exc = info.value
+    assert isinstance(exc, OptGestureError)
+    assert exc.key == "timing.duration"
+    assert exc.shortest == pytest.approx(shortest, rel=2e-4)
+    assert f"{exc.shortest:.3f} s" in str(exc) and "\n" not in str(exc)
+
+
+def test_the_hands_hold_at_a_corner_stop():
+    # two sides of a square, the corner a stop
+    side = np.linspace(0.0, 0.2, 6)
+    pts = np.concatenate(
+        [np.stack([0.5 + side, 0.1 + 0 * side], 1), np.stack([0.7 + 0 * side, 0.1 + side], 1)[1:]]
+    )
+    X = ik(pts)
+    corner = 5
+    timed, _ = human_timing(X, 0, len(X) - 1, (corner,), V, A, hands, rate=1000.0)
+    t0 = timed.knot_times[corner]
+    hold = timed.evaluate(np.linspace(t0, t0 + HOLD, 50), 0)
+    np.testing.assert_allclose(hold, np.tile(X[corner], (50, 1)), atol=1e-12)
+    np.testing.assert_allclose(timed.evaluate(np.linspace(t0, t0 + HOLD, 50), 1), 0.0, atol=1e-12)
+    # one tempo: both sides (the same length) take the same time
+    first, second = t0, timed.duration - (t0 + HOLD)
+    assert first == pytest.approx(second, rel=1e-3)
+
+
+def test_a_minimum_jerk_phase_has_a_symmetric_bell():
+    # a straight joint path from rest to the stroke, and a still retraction
+    X = np.array([[0.2, 1.0], [0.8, 0.4], [0.8, 0.4]])
+    timed, (start, _) = human_timing(X, 1, 2, (), V, A, hands, rate=1000.0)
+    t = np.linspace(0.0, start, 4001)
+    speed = np.linalg.norm(timed.evaluate(t, 1), axis=1)
+    mean = np.linalg.norm(X[1] - X[0]) / start
+    assert speed.max() == pytest.approx(1.875 * mean, rel=1e-3)
+    assert t[np.argmax(speed)] == pytest.approx(start / 2, abs=start / 2000)
+    np.testing.assert_allclose(speed, speed[::-1], atol=1e-6 * speed.max())
+    # the shortest within the limits: the acceleration limit binds, closed form for min jerk
+    dq = np.abs(X[1] - X[0])
+    shortest = max(np.max(1.875 * dq / V), np.sqrt(np.max(10 / np.sqrt(3) * dq / A)))
+    assert start == pytest.approx(shortest, rel=2e-4)
+
+
+def test_two_hands_pace_by_the_hand_that_draws():
+    # the second "hand" is the elbow: when only the hand draws, its speed follows the power law
+    def two(q):
+        q = np.atleast_2d(q)
+        elbow = np.stack([L * np.cos(q[:, 0]), L * np.sin(q[:, 0]), 0 * q[:, 0]], 1)
+        return np.concatenate([hands(q), elbow[:, None]], axis=1)
+
+    X = ellipse_knots()
+    drawing = np.tile([True, False], (len(X), 1))
+    alone, _ = stroke(X)
+    paced, _ = human_timing(X, 0, len(X) - 1, (), V, A, two, drawing)
+    np.testing.assert_allclose(paced.positions, alone.positions, atol=1e-12)
+    both, _ = human_timing(X, 0, len(X) - 1, (), V, A, two)
+    assert not np.allclose(both.knot_times, alone.knot_times, atol=1e-4)
+
+
+def test_the_timing_is_deterministic():
+    X = ellipse_knots()
+    a, _ = stroke(X)
+    b, _ = stroke(X.copy())
+    assert np.array_equal(a.positions, b.positions)
+    assert np.array_equal(a.knot_times, b.knot_times)
+
+
+def test_a_solved_gesture_keeps_its_comfort_limits_and_verifies():
+    from optgesture.pipeline import solve
+
+    spec = {
+        "robot": "pr2",
+        "object": {"primitive": "sphere", "size": 0.3, "centre": [0.6, 0.0, 0.79]},
+        "sampling": {"n": 8},
+        "timing": {"profile": "human", "comfort": {"velocity": 0.6, "acceleration": 0.4}},
+    }
+    result = solve(spec)
+    assert result.verified, result.report.summary()
+    m = result.report.metrics
+    assert (m["comfort_velocity"], m["comfort_acceleration"]) == (0.6, 0.4)
+    v, a = result.robot.velocity_limits, result.robot.acceleration_limits
+    tm = result.timed
+    assert m["peak_velocity_comfort"] == pytest.approx(np.max(np.abs(tm.velocities) / (0.6 * v)))
+    assert np.max(np.abs(tm.accelerations) / (0.4 * a)) <= 1.0 + 1e-6
+    assert max(m["peak_velocity_comfort"], m["peak_acceleration_comfort"]) >= 0.99
