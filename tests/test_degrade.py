@@ -35,7 +35,9 @@ def _within_limits(result):
 def test_over_budget_traces_fewer_points():
     """'This is a ball, round and smooth.' leaves 2.1 s from 'ball' to the end: 32 points take
     5.5 s, 16 take 3.2 s, 8 fit."""
-    r = _solve(_ball(timing={"utterance": "This is a ball, round and smooth.", "keyword": "ball"}))
+    # the budget steps on TOPP-RA's timings (the human profile's 8-point stroke takes 3.5 s)
+    timing = {"utterance": "This is a ball, round and smooth.", "keyword": "ball"}
+    r = _solve(_ball(timing=timing | {"profile": "optimal"}))
     assert r.verified, r.report.summary()
     assert [(s["step"], s["failure"], s["from"], s["to"]) for s in r.degradation] == [
         ("fewer_points", "budget", 32, 16),

@@ -39,7 +39,13 @@ def test_requested_duration_is_met_exactly(tmp_path, box):
 
 
 def test_infeasible_duration_reports_the_shortest(tmp_path):
-    r = optgesture.solve(spec_with(tmp_path, "pr2_box_outline", **{"timing.duration": 0.2}))
+    # TOPP-RA's behaviour: the time-optimal trajectory, not verified (the human profile
+    # refuses the duration: tests/test_bad_input.py)
+    r = optgesture.solve(
+        spec_with(
+            tmp_path, "pr2_box_outline", **{"timing.duration": 0.2, "timing.profile": "optimal"}
+        )
+    )
     assert not r.verified
     assert not r.timed.duration_feasible
     assert r.timed.duration == pytest.approx(r.timed.minimal_duration)

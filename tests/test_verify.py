@@ -14,7 +14,11 @@ from .utils import baseline_problem
 
 @pytest.fixture(scope="module")
 def base():  # the outline baseline: pairs closer than the separation, constrained
-    r = optgesture.solve(spec_from_dict(baseline_problem("pr2_box_outline"), source="box.yaml"))
+    # the time-optimal trajectory, at the limits: its figures (effort shares, the compression
+    # that breaks both limits) are TOPP-RA's
+    data = baseline_problem("pr2_box_outline")
+    data["timing"] = dict(data.get("timing") or {}, profile="optimal")
+    r = optgesture.solve(spec_from_dict(data, source="box.yaml"))
     assert r.verified, r.report.summary()
     return r
 

@@ -371,7 +371,7 @@ class TimingSpec(_Strict):
     stroke_budget: Seconds | None = None
     interpolation: Literal["cubic", "pchip"] = "cubic"
     rate: Annotated[float, Field(ge=100.0, le=2000.0), _NO_BOOL] = 200.0
-    profile: Literal["human", "optimal"] = "optimal"
+    profile: Literal["human", "optimal"] = "human"
     comfort: ComfortSpec = ComfortSpec()
 
 
