@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from optgesture.errors import DurationError, OptGestureError
+from optgesture.timing import human
 from optgesture.timing.human import HOLD, RAMP, human_timing
 
 L = 0.5  # [m] both links
@@ -55,17 +56,26 @@ def hand_kinematics(timed, lo: float, hi: float):
     return speed[m], kappa[m]
 
 
-def test_an_ellipse_follows_the_two_thirds_power_law():
-    timed, (start, end) = stroke(ellipse_knots(), rate=1000.0)
+def _power_law_fit(**kw) -> tuple[float, float]:
+    timed, (start, end) = stroke(ellipse_knots(), rate=1000.0, **kw)
     # on the plateau between the ramps the gain is constant: log v = log k - 1/3 log kappa
     span = end - start
     speed, kappa = hand_kinematics(timed, start + RAMP * span, end - RAMP * span)
     assert kappa.max() / kappa.min() > 3.0  # the ellipse's bends and flanks are sampled
     x, y = np.log(kappa), np.log(speed)
-    beta = np.polyfit(x, y, 1)[0]
-    r = np.corrcoef(x, y)[0, 1]
-    assert beta == pytest.approx(-1 / 3, abs=0.03)
-    assert r < -0.98
+    return float(np.polyfit(x, y, 1)[0]), float(np.corrcoef(x, y)[0, 1])
+
+
+def test_an_ellipse_follows_the_two_thirds_power_law(monkeypatch):
+    # the law alone (the joints never set the pace)
+    monkeypatch.setattr(human, "JOINT_PACE", 0.0)
+    beta, r = _power_law_fit()
+    assert beta == pytest.approx(-1 / 3, abs=0.02)
+    assert r < -0.99
+    # as timed: where the elbow would race, it sets the pace; within the band
+    monkeypatch.undo()
+    beta, r = _power_law_fit()
+    assert -0.40 <= beta <= -0.25 and r < -0.95
 
 
 def test_the_stroke_keeps_the_limits_and_reaches_them_on_dense_samples():

@@ -11,7 +11,8 @@ The joint path is the one TOPP-RA times (the spline through the knots,
   ``[1, 20] / size`` (``size``: the largest extent of a hand's stroke, so a straight moves as
   a circle as wide as the stroke, and a corner does not stop the hand) and smoothed over
   :data:`SMOOTHING` of the piece. The hands that draw set the pace (a hand holding still
-  while the other draws does not); mirrored hands draw alike. The gain ``k`` rises from rest
+  while the other draws does not); mirrored hands draw alike. Where the arm's joints would
+  race to keep that pace (:data:`JOINT_PACE`), they set it. The gain ``k`` rises from rest
   and falls back to it over :data:`RAMP` of each piece (:func:`optgesture.timing.minjerk.
   plateau`), and is the same on every piece: one tempo. The hands hold still for
   :data:`HOLD` at each corner stop.
@@ -50,6 +51,13 @@ RAMP = 0.3
 POWER_LAW = 1.0 / 3.0
 #: The curvature is clipped to this range, times 1 / the stroke's size [-].
 CURVATURE_RANGE = (1.0, 20.0)
+#: Where the joints move faster than this share of their mean pace over the piece (against
+#: the hands' power-law pace), the joints' pace sets the time (a smooth maximum, exponent
+#: SOFT_MAX): a straight edge the PR2's forearm rolls along unevenly (0.35 rad on the first
+#: of five equal steps, 0.03 on the third) took 5.6 s at the power law alone, 2.4 s in the
+#: joints' pace; the traced box 13.1 -> 8.2 s, the ellipse's exponent -0.317 -> -0.298.
+JOINT_PACE = 0.7
+SOFT_MAX = 8.0
 #: Gaussian smoothing of the log curvature, its sigma a share of the piece's samples [-].
 SMOOTHING = 0.02
 #: Dense samples of a path per knot interval, and the fewest of a path [-].
@@ -138,11 +146,15 @@ def _path(
     spline = joint_spline(ss, X[distinct], interpolation, clamped=False)
     n = max(MIN_SAMPLES, SAMPLES_PER_INTERVAL * (len(ss) - 1) + 1)
     grid = np.linspace(0.0, 1.0, n)
+    joints = np.linalg.norm(spline(grid, 1) / velocity_limits, axis=1)  # in their limits
     w = None
-    if drawing is not None:  # a stroke piece: the power law
+    if drawing is not None:  # a stroke piece: the power law, unless the joints would race
         w = _rate(spline, grid, ss, hands, drawing[distinct], size)
-    if w is None:  # a phase, or hands that stay (to 1 nm): the joints' arc length in limits
-        w = np.linalg.norm(spline(grid, 1) / velocity_limits, axis=1)
+        if w is not None:
+            scale = JOINT_PACE * float(np.mean(w)) / max(float(np.mean(joints)), 1e-300)
+            w = (w**SOFT_MAX + (scale * joints) ** SOFT_MAX) ** (1.0 / SOFT_MAX)
+    if w is None:  # a phase, or hands that stay (to 1 nm): the joints' arc length
+        w = joints
     return clocked(spline, grid, w, ramp), params
 
 
