@@ -108,7 +108,9 @@ def _solve(timing=None):
 @pytest.fixture(scope="module")
 def spoken_path(tmp_path_factory):
     path = tmp_path_factory.mktemp("bml") / "trajectory.json"
-    optgesture.write_trajectory(_solve({"utterance": UTTERANCE, "keyword": "box"}), path)
+    # the human profile's box takes 7 s, past the utterance's end: a budget that holds it
+    timing = {"utterance": UTTERANCE, "keyword": "box", "stroke_budget": 15.0}
+    optgesture.write_trajectory(_solve(timing), path)
     return path
 
 

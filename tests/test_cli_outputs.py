@@ -120,6 +120,7 @@ def test_retiming_failure_is_a_failed_solve(monkeypatch, tmp_path):
 
     monkeypatch.setattr(retries, "retime", boom)  # box outline: phases off, the plain retime
     monkeypatch.setattr(retries, "stopping", boom)  # ... or its corner stops
+    monkeypatch.setattr(retries, "human_timing", boom)  # ... or the human profile's
     res = runner.invoke(
         app, ["solve", str(PROBLEMS / "pr2_box_outline.yaml"), "-o", str(tmp_path / "out")]
     )

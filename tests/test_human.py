@@ -191,3 +191,16 @@ def test_a_solved_gesture_keeps_its_comfort_limits_and_verifies():
     assert m["peak_velocity_comfort"] == pytest.approx(np.max(np.abs(tm.velocities) / (0.6 * v)))
     assert np.max(np.abs(tm.accelerations) / (0.4 * a)) <= 1.0 + 1e-6
     assert max(m["peak_velocity_comfort"], m["peak_acceleration_comfort"]) >= 0.99
+
+
+def test_a_stroke_that_turns_back_stops_at_its_turn():
+    # out and back along a line (a hammer's swing): one piece would round the turn slowly
+    x = np.concatenate([np.linspace(0.5, 0.7, 5), np.linspace(0.7, 0.5, 5)[1:]])
+    X = ik(np.stack([x, 0.1 + 0 * x], axis=1))
+    timed, _ = stroke(X)
+    turn = timed.knot_times[4]
+    np.testing.assert_allclose(timed.evaluate(turn, 1), 0.0, atol=1e-9)
+    np.testing.assert_allclose(timed.evaluate(turn, 0), X[4], atol=1e-12)
+    # out and back take the same time (one tempo, the same path), no hold at the turn
+    out, back = stroke(X[:5])[0].duration, stroke(X[4:])[0].duration
+    assert timed.duration == pytest.approx(out + back, rel=1e-3)

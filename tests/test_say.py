@@ -123,7 +123,11 @@ def test_weights_and_audience(tmp_path):
 def test_use_gesture_is_solved_by_the_same_optimizer(tmp_path):
     """'hammer' with the use strategy: the keyframes (left hand holds, right strikes three
     times) become the goals; the stroke stops at each turn and every keyframe is reached."""
-    r = invoke("say", "Look at this hammer", "--strategy", "use", "-o", tmp_path)
+    # the human profile's strikes take 6.4 s: the most important word's budget (6 s) holds
+    # them once degradation made the hammer smaller (today's default budget, 3.5 s, does not)
+    r = invoke(
+        "say", "Look at this hammer", "--strategy", "use", "--importance", "1", "-o", tmp_path
+    )
     assert r.exit_code == 0, r.output
     doc = json.loads((tmp_path / "trajectory.json").read_text())
     choices = json.loads((tmp_path / "choices.json").read_text())

@@ -1,20 +1,22 @@
 """A joint path timed by a clock and an envelope, within velocity and acceleration limits.
 
 The path ``q(s)`` is the spline through the knots (:func:`optgesture.timing.path.joint_spline`,
-``s`` in ``[0, 1]``). Its *clock* is the time a motion at unit gain spends on it: ``w(s) ds``
-the time on ``ds`` (for the two-thirds power law, the hand's arc length over its speed
-``kappa^(-1/3)``; for a point-to-point phase, the hand's arc length), so the clock's share run
-by ``s`` is ``u(s) = int_0^s w / int_0^1 w``. An envelope ``nu`` (:mod:`optgesture.timing.
-minjerk`) says how much of the clock has run at each share of the duration ``T``:
-``q(t) = q(S(nu(t / T)))``, with ``S`` the inverse of ``u`` (a quintic spline, so the
-accelerations are continuous).
+``s`` in ``[0, 1]``, clamped as TOPP-RA's: ``q'(s) = 0`` at the ends). Its *clock* is the time
+a motion at unit gain spends on it: ``w(s) ds`` the time on ``ds`` (for the two-thirds power
+law, the hand's arc length over its speed ``kappa^(-1/3)``; for a point-to-point phase, the
+joints' arc length in their limits), so the clock's share run by ``s`` is
+``u(s) = int_0^s w / int_0^1 w``. An envelope ``nu`` (:mod:`optgesture.timing.minjerk`) says
+how much of the clock has run at each share of the duration ``T``: ``q(t) = Q(nu(t / T))``,
+with ``Q(u) = q(s(u))`` the same path by its clock, a quintic spline through it (at least
+:data:`SAMPLES_PER_INTERVAL` points per knot interval, and every knot), so the accelerations
+are continuous.
+
+The clamped spline stops in ``s`` at its ends, where ``w`` vanishes; by its clock the path does
+not (``Q'`` is the tangent, in clock units), so the envelope alone stops it. The path is
+sampled densely near the ends (cosine spacing), where ``s(u)`` goes as ``sqrt(u)``.
 
 Velocities scale with ``1 / T`` and accelerations with ``1 / T^2``, so the shortest ``T`` within
 the limits is closed form on the dense samples (:meth:`ClockedPath.shortest`).
-
-The clamped spline stops in ``s`` at its ends (``q'(0) = 0``), where the clock's rate would
-vanish and ``S`` would not be smooth; the rate is kept above :data:`FLOOR` of its median, so
-the hands ease out of a stop with the spline's own start (within the envelope's ramp).
 """
 
 from __future__ import annotations
@@ -23,32 +25,59 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from scipy.interpolate import make_interp_spline
+from scipy.interpolate import CubicSpline, make_lsq_spline
 
-from optgesture.timing.minjerk import envelope
+from optgesture.timing.minjerk import envelope, inverse
 
-#: The clock's rate is kept above this share of its median (the clamped spline's ends) [-].
-FLOOR = 0.05
-#: Samples of the dense limit check per unit of the envelope [-].
+#: Dense samples of a path per knot interval, and the fewest of a path [-].
+SAMPLES_PER_INTERVAL, MIN_SAMPLES = 32, 257
+#: Spans of the clocked path's quintic per knot interval, and the fewest of a path [-].
+SPANS_PER_INTERVAL, MIN_SPANS = 8, 64
+#: Samples of the dense limit check, uniform in time, besides the path's dense samples [-].
 CHECK_SAMPLES = 2000
+#: The highest samples round which the check is refined [-].
+REFINED = 8
+
+
+def dense_parameters(knots: np.ndarray) -> np.ndarray:
+    """Path parameters for the dense samples of a path: cosine-spaced, and every knot.
+
+    Args:
+        knots: (K,) increasing knot parameters from 0 to 1, K >= 2.
+
+    """
+    n = max(MIN_SAMPLES, SAMPLES_PER_INTERVAL * (len(knots) - 1) + 1)
+    x = np.linspace(0.0, 1.0, n)
+    cosine = 0.5 - 0.5 * np.cos(np.pi * x)
+    # a knot a hair from a sample would make the finite differences there noise
+    spacing = 0.5 * np.pi * np.sin(np.pi * x) / (n - 1)
+    apart = np.min(np.abs(cosine[:, None] - knots[None, :]), axis=1) > 0.25 * spacing
+    grid = np.union1d(cosine[apart], knots)
+    grid[0], grid[-1] = 0.0, 1.0
+    return grid
 
 
 @dataclass(frozen=True, eq=False)
 class ClockedPath:
-    """A joint path with its clock.
+    """A joint path by its clock.
 
     Attributes:
-        spline: ``q(s)``, a scipy spline (``spline(s, nu)``: the ``nu``-th derivative).
-        inverse: ``S(u)``, the path parameter at each share of the clock (quintic spline).
+        path: ``Q(u)``, the joint path at each share of its clock (a quintic spline;
+            ``path(u, nu)`` its ``nu``-th derivative).
         length: the clock's total, ``int_0^1 w ds`` [s at unit gain].
         ramp: the envelope's ramp (None: minimum jerk).
+        shares: the clock's share at each of the dense path samples [-].
+        knots: (K,) the knots' path parameters (distinct) [-].
+        knot_clock: (K,) the clock's share at each knot [-].
 
     """
 
-    spline: Any
-    inverse: Any
+    path: Any
     length: float
     ramp: float | None
+    shares: np.ndarray
+    knots: np.ndarray
+    knot_clock: np.ndarray
 
     def state(self, tau: np.ndarray, duration: float) -> tuple[np.ndarray, ...]:
         """Positions, velocities and accelerations at shares ``tau`` of ``duration``.
@@ -61,13 +90,10 @@ class ClockedPath:
             (M, nv) positions [rad], velocities [rad/s], accelerations [rad/s^2].
 
         """
-        nu = envelope(tau, self.ramp)
+        nu = np.clip(envelope(tau, self.ramp), 0.0, 1.0)
         d1, d2 = envelope(tau, self.ramp, 1) / duration, envelope(tau, self.ramp, 2) / duration**2
-        s = np.clip(self.inverse(nu), 0.0, 1.0)
-        s1, s2 = self.inverse(nu, 1), self.inverse(nu, 2)
-        sd, sdd = s1 * d1, s2 * d1**2 + s1 * d2
-        q1, q2 = self.spline(s, 1), self.spline(s, 2)
-        return self.spline(s), q1 * sd[:, None], q2 * (sd**2)[:, None] + q1 * sdd[:, None]
+        q1, q2 = self.path(nu, 1), self.path(nu, 2)
+        return self.path(nu), q1 * d1[:, None], q2 * (d1**2)[:, None] + q1 * d2[:, None]
 
     def shortest(self, velocity_limits: np.ndarray, acceleration_limits: np.ndarray) -> float:
         """The shortest duration that keeps the limits on the dense samples [s].
@@ -77,37 +103,70 @@ class ClockedPath:
             acceleration_limits: (nv,) [rad/s^2].
 
         """
-        tau = np.linspace(0.0, 1.0, CHECK_SAMPLES + 1)
+        # uniform in time, and at the dense path samples (where the path's features are)
+        tau = np.union1d(np.linspace(0.0, 1.0, CHECK_SAMPLES + 1), inverse(self.shares, self.ramp))
+        vel, acc = self._ratios(tau, velocity_limits, acceleration_limits)
+        # refine round the highest samples: a narrow peak between two of them
+        step = float(np.max(np.diff(tau)))
+        fine = []
+        for ratios in (vel, acc):
+            for i in np.argsort(ratios)[-REFINED:]:
+                fine.append(np.linspace(tau[i] - step, tau[i] + step, 33))
+        near = np.clip(np.concatenate(fine), 0.0, 1.0)
+        vel2, acc2 = self._ratios(near, velocity_limits, acceleration_limits)
+        return max(float(vel.max()), float(vel2.max()), np.sqrt(max(acc.max(), acc2.max())))
+
+    def _ratios(
+        self, tau: np.ndarray, velocity_limits: np.ndarray, acceleration_limits: np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Each sample's highest velocity and acceleration share of the limits at T = 1 s."""
         _, v, a = self.state(tau, 1.0)
-        vel = float(np.max(np.abs(v) / velocity_limits))
-        acc = float(np.max(np.abs(a) / acceleration_limits))
-        return max(vel, np.sqrt(acc))
+        return (
+            np.max(np.abs(v) / velocity_limits, axis=1),
+            np.max(np.abs(a) / acceleration_limits, axis=1),
+        )
 
     def knot_shares(self, params: np.ndarray) -> np.ndarray:
-        """The share of the clock run at each path parameter (the knots') [-]."""
-        grid = np.linspace(0.0, 1.0, 4097)
-        target = np.asarray(params, float)
-        u = np.interp(target, self.inverse(grid), grid)
-        for _ in range(3):  # Newton on S(u) = s (S' > 0: the clock's rate is kept positive)
-            u = np.clip(u - (self.inverse(u) - target) / self.inverse(u, 1), 0.0, 1.0)
-        return u
+        """The share of the clock run at knots' path parameters (merged knots repeated) [-]."""
+        return np.interp(params, self.knots, self.knot_clock)
 
 
-def clocked(spline: Any, params: np.ndarray, rate: np.ndarray, ramp: float | None) -> ClockedPath:
-    """The path with the clock of the given rate.
+def clocked(
+    spline: Any, grid: np.ndarray, rate: np.ndarray, ramp: float | None, knots: np.ndarray
+) -> ClockedPath:
+    """The path by the clock of the given rate.
 
     Args:
         spline: ``q(s)`` over ``[0, 1]``.
-        params: (N,) uniform path parameters from 0 to 1, N >= 6.
-        rate: (N,) the clock's rate ``w`` at ``params``, >= 0, not all zero.
+        grid: (N,) the dense path parameters (:func:`dense_parameters`).
+        rate: (N,) the clock's rate ``w`` there, > 0 but at the ends.
         ramp: the envelope's ramp (None: minimum jerk).
+        knots: (K,) the knots' path parameters (distinct, in ``grid``).
 
     """
     w = np.asarray(rate, float)
-    w = np.sqrt(w**2 + (FLOOR * float(np.median(w))) ** 2 + 1e-300)
-    steps = 0.5 * (w[1:] + w[:-1]) * np.diff(params)
-    u = np.concatenate(([0.0], np.cumsum(steps)))
+    w = np.maximum(w, 1e-12 * float(w.max()) + 1e-300)  # strictly increasing clock
+    u = np.concatenate(([0.0], np.cumsum(0.5 * (w[1:] + w[:-1]) * np.diff(grid))))
     length = float(u[-1])
     u /= length
     u[-1] = 1.0
-    return ClockedPath(spline, make_interp_spline(u, params, k=5), length, ramp)
+    at_knots = np.interp(knots, grid, u)
+    # a least-squares quintic through every dense sample by its clock: smooth whatever the
+    # samples' spacing (close at the ends, where the clamped spline stops in s)
+    spans = max(MIN_SPANS, SPANS_PER_INTERVAL * (len(knots) - 1))
+    inner = np.linspace(0.0, 1.0, spans + 1)[1:-1]
+    t = np.concatenate((np.zeros(6), inner, np.ones(6)))
+    fit = make_lsq_spline(u, spline(grid), t, k=5, axis=0)
+    # through the knots exactly (the fit is a micro-radian off): a cubic through its misses
+    miss = CubicSpline(at_knots, spline(knots) - fit(at_knots), axis=0)
+    return ClockedPath(_Sum(fit, miss), length, ramp, u, np.asarray(knots, float), at_knots)
+
+
+class _Sum:
+    """Two splines added (``f(x, nu)``: the ``nu``-th derivative)."""
+
+    def __init__(self, a: Any, b: Any) -> None:
+        self.a, self.b = a, b
+
+    def __call__(self, x: np.ndarray, nu: int = 0) -> np.ndarray:
+        return self.a(x, nu) + self.b(x, nu)

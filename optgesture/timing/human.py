@@ -10,17 +10,19 @@ The joint path is the one TOPP-RA times (the spline through the knots,
   kinematics on dense samples of the joint path; their curvature ``kappa`` is clipped to
   ``[1, 20] / size`` (``size``: the largest extent of a hand's stroke, so a straight moves as
   a circle as wide as the stroke, and a corner does not stop the hand) and smoothed over
-  :data:`SMOOTHING` of the piece. The hands that draw set the pace (a hand holding still
+  :data:`SMOOTHING` of a knot interval. The hands that draw set the pace (a hand holding still
   while the other draws does not); mirrored hands draw alike. Where the arm's joints would
   race to keep that pace (:data:`JOINT_PACE`), they set it. The gain ``k`` rises from rest
   and falls back to it over :data:`RAMP` of each piece (:func:`optgesture.timing.minjerk.
   plateau`), and is the same on every piece: one tempo. The hands hold still for
-  :data:`HOLD` at each corner stop.
+  :data:`HOLD` at each corner stop. A stroke that turns back in joint space (a hammer's
+  swing, :func:`optgesture.timing.phases.reversals`) also stops at its turns, without a hold
+  (a use gesture's strikes, timed in one piece, took 78 s to round their turns).
 - the **preparation** and the **retraction** run minimum-jerk (Flash and Hogan, 1985) along
   the joint path's arc length, each joint measured in its velocity limit: a bell of speed.
-  (Minimum jerk along the hands' arc length instead took the PR2's ball 3.6 s for each phase,
-  1.9 s in joint space, TOPP-RA 1.5 s: where a phase path bends in joint space near the
-  stroke, the hands slow little while the wrists turn fast.)
+  (Minimum jerk along the hands' arc length instead took the PR2's ball 3.6 s for its
+  preparation at the hardware limits, 2.1 s in joint space, TOPP-RA 1.5 s: where a phase path
+  bends in joint space near the stroke, the hands slow little while the wrists turn fast.)
 
 Every phase takes the shortest duration within the (comfort) limits on dense samples, closed
 form since velocities scale with ``1 / T`` and accelerations with ``1 / T^2``; a requested
@@ -37,9 +39,10 @@ from scipy.ndimage import gaussian_filter1d
 
 from optgesture.errors import DurationError
 from optgesture.stopwatch import timed
-from optgesture.timing.clock import ClockedPath, clocked
+from optgesture.timing.clock import ClockedPath, clocked, dense_parameters
 from optgesture.timing.minjerk import inverse
 from optgesture.timing.path import joint_spline, knot_parameters
+from optgesture.timing.phases import reversals
 from optgesture.timing.retime import TimedPath, _frozen, _sample_times
 
 #: Hold at a corner stop [s]: long enough to read as a stop (20 samples at 200 Hz), short
@@ -53,15 +56,14 @@ POWER_LAW = 1.0 / 3.0
 CURVATURE_RANGE = (1.0, 20.0)
 #: Where the joints move faster than this share of their mean pace over the piece (against
 #: the hands' power-law pace), the joints' pace sets the time (a smooth maximum, exponent
-#: SOFT_MAX): a straight edge the PR2's forearm rolls along unevenly (0.35 rad on the first
-#: of five equal steps, 0.03 on the third) took 5.6 s at the power law alone, 2.4 s in the
-#: joints' pace; the traced box 13.1 -> 8.2 s, the ellipse's exponent -0.317 -> -0.298.
+#: SOFT_MAX): along the PR2's traced box, whose forearms roll unevenly (0.35 rad on the first
+#: of five equal steps of an edge, 0.03 on the third), the stroke 8.7 -> 8.1 s at comfort 0.5;
+#: the ball's 6.3 -> 6.4 s, the ellipse's exponent -0.325 -> -0.304.
 JOINT_PACE = 0.7
 SOFT_MAX = 8.0
-#: Gaussian smoothing of the log curvature, its sigma a share of the piece's samples [-].
-SMOOTHING = 0.02
-#: Dense samples of a path per knot interval, and the fewest of a path [-].
-SAMPLES_PER_INTERVAL, MIN_SAMPLES = 32, 257
+#: Gaussian smoothing of the log curvature (a cubic spline's has kinks at the knots), its
+#: sigma a share of a knot interval [-].
+SMOOTHING = 0.3
 #: Relative margin on the shortest duration, so the output's samples keep the limits [-].
 MARGIN = 1e-4
 #: Relative tolerance on a requested duration below the shortest [-].
@@ -120,7 +122,7 @@ def _rate(
     kappa = np.linalg.norm(np.cross(d1, d2), axis=2) / np.maximum(speed, 1e-12) ** 3
     lo, hi = CURVATURE_RANGE
     kappa = np.clip(np.nan_to_num(kappa, nan=hi / size), lo / size, hi / size)
-    sigma = SMOOTHING * len(params)
+    sigma = SMOOTHING * (len(params) - 1) / (len(knots_s) - 1)
     kappa = np.exp(gaussian_filter1d(np.log(kappa), sigma, axis=0, mode="nearest"))
     j = np.clip(np.searchsorted(knots_s, params, side="right") - 1, 0, len(knots_s) - 2)
     draws = drawing[j] & drawing[j + 1]  # a hand draws between two knots it draws at
@@ -143,19 +145,18 @@ def _path(
         return None, np.zeros(len(X))
     distinct = np.concatenate(([True], np.diff(params) > 0.0))
     ss = params[distinct]
-    spline = joint_spline(ss, X[distinct], interpolation, clamped=False)
-    n = max(MIN_SAMPLES, SAMPLES_PER_INTERVAL * (len(ss) - 1) + 1)
-    grid = np.linspace(0.0, 1.0, n)
+    spline = joint_spline(ss, X[distinct], interpolation)
+    grid = dense_parameters(ss)
     joints = np.linalg.norm(spline(grid, 1) / velocity_limits, axis=1)  # in their limits
     w = None
     if drawing is not None:  # a stroke piece: the power law, unless the joints would race
         w = _rate(spline, grid, ss, hands, drawing[distinct], size)
         if w is not None:
-            scale = JOINT_PACE * float(np.mean(w)) / max(float(np.mean(joints)), 1e-300)
-            w = (w**SOFT_MAX + (scale * joints) ** SOFT_MAX) ** (1.0 / SOFT_MAX)
+            mean = float(np.trapezoid(w, grid)) / max(float(np.trapezoid(joints, grid)), 1e-300)
+            w = (w**SOFT_MAX + (JOINT_PACE * mean * joints) ** SOFT_MAX) ** (1.0 / SOFT_MAX)
     if w is None:  # a phase, or hands that stay (to 1 nm): the joints' arc length
         w = joints
-    return clocked(spline, grid, w, ramp), params
+    return clocked(spline, grid, w, ramp, ss), params
 
 
 def _extent(hands: Hands, X: np.ndarray) -> float:
@@ -186,7 +187,8 @@ def human_timing(
             the retraction's [rad]. ``first = 0`` and ``last = K - 1``: a stroke alone.
         first: index of the stroke's first knot.
         last: index of the stroke's last knot.
-        stops: stroke knots (``first < k < last``) where the hands stop and hold.
+        stops: stroke knots (``first < k < last``) where the hands stop and hold; the stroke
+            also stops (without a hold) where it turns back.
         velocity_limits: (nv,) the limits to keep (comfort x hardware) [rad/s].
         acceleration_limits: (nv,) [rad/s^2].
         hands: the hands' positions (N, n, 3) [m] at joint angles (N, nv).
@@ -210,7 +212,7 @@ def human_timing(
     n_hands = hands(X[:1]).shape[1]
     draw = np.ones((len(X), n_hands), bool) if drawing is None else np.asarray(drawing, bool)
     held = sorted({int(k) for k in stops if first < k < last})
-    cuts = [first, *held, last]
+    cuts = sorted({first, last, *held, *reversals(X, first, last)})
     size = _extent(hands, X[first : last + 1])
     strokes = [
         _path(X[i : j + 1], interpolation, hands, draw[i : j + 1], size, RAMP, v)
@@ -242,8 +244,8 @@ def human_timing(
     pieces = [_piece(*phases[0], X[0], lambda p: p.shortest(v, a) * (1.0 + MARGIN))]
     for k, (p, params) in enumerate(strokes):
         pieces.append(_piece(p, params, X[cuts[k]], lambda p: pace * p.length))
-        if k < len(held):
-            pieces.append(_Piece(HOLD, still=X[held[k]]))
+        if cuts[k + 1] in held:
+            pieces.append(_Piece(HOLD, still=X[cuts[k + 1]]))
     pieces.append(_piece(*phases[1], X[last], lambda p: p.shortest(v, a) * (1.0 + MARGIN)))
     offsets = np.cumsum([0.0] + [p.duration for p in pieces[:-1]])
     traj = _Timeline(pieces, offsets, X.shape[1])

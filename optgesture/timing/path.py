@@ -113,21 +113,18 @@ def knot_parameters(knots: np.ndarray, knot_params: np.ndarray | None) -> np.nda
 INTERPOLATIONS = ("cubic", "pchip")
 
 
-def joint_spline(ss: np.ndarray, knots: np.ndarray, kind: str, clamped: bool = True) -> Any:
-    """The scipy spline ``q(s)`` through distinct knots.
+def joint_spline(ss: np.ndarray, knots: np.ndarray, kind: str) -> Any:
+    """The scipy spline ``q(s)`` through distinct knots, ``q'(s) = 0`` at both ends.
 
-    ``pchip``: piecewise cubic Hermite with Fritsch-Carlson slopes, C1. Between two knots each
-    joint stays within the two knots' values, so knots inside the joint limits give a path
-    inside them, and the hands do not swing out between knots. ``cubic``: the C2 cubic spline,
-    which can overshoot.
+    ``pchip``: piecewise cubic Hermite with Fritsch-Carlson slopes (and zero end slopes, which
+    keep their conditions), C1. Between two knots each joint stays within the two knots'
+    values, so knots inside the joint limits give a path inside them, and the hands do not
+    swing out between knots. ``cubic``: the C2 clamped cubic spline, which can overshoot.
 
     Args:
         ss: (K,) increasing path parameters of the knots, K >= 2.
         knots: (K, nv) knots [rad or m].
         kind: ``cubic`` or ``pchip``.
-        clamped: ``q'(s) = 0`` at both ends (TOPP-RA's rest-to-rest costs nothing in joint
-            space there); False: free ends (``cubic``: natural, ``q'' = 0``; ``pchip``: its
-            own shape-preserving end slopes), so a timing law in ``s`` stops the path itself.
 
     Returns:
         A scipy piecewise polynomial (``spline(s, nu)`` gives the ``nu``-th derivative).
@@ -137,11 +134,10 @@ def joint_spline(ss: np.ndarray, knots: np.ndarray, kind: str, clamped: bool = T
 
     if kind == "pchip" and len(ss) > 2:
         slopes = PchipInterpolator(ss, knots, axis=0)(ss, 1)
-        if clamped:
-            slopes[0] = 0.0
-            slopes[-1] = 0.0
+        slopes[0] = 0.0
+        slopes[-1] = 0.0
         return CubicHermiteSpline(ss, knots, slopes, axis=0)
-    return CubicSpline(ss, knots, bc_type="clamped" if clamped else "natural", axis=0)
+    return CubicSpline(ss, knots, bc_type="clamped", axis=0)
 
 
 def _interpolator(ss: np.ndarray, knots: np.ndarray, kind: str) -> Any:
