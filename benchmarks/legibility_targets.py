@@ -10,7 +10,11 @@ every candidate and among the primitives, and its margin.
 
 Then the targets of issue 16 ("Gestures that read as the object"), as columns to judge later
 work by: median F >= 0.85, no gesture below F 0.7, the object first among the primitives in
->= 90% of the gestures, the stroke at most 1.3x the traced contour's length.
+>= 90% of the gestures, the stroke at most 1.3x the traced contour's length. They are taken
+over the gestures that draw the shape (trace, mold, the points and outline baselines): an
+``enclose`` gesture shows the object's size, the hands still at two sides of its extent, so
+its recall (and F) is low by design and it has no shape to identify; its row is judged by
+the hands being on the outline (boundary precision >= 0.9), on a line of its own.
 
 With ``--technique`` (repeatable, or ``all``), every problem and mesh is solved instead with
 ``depiction.technique`` set (``default``: as shipped, the problem as written and the mesh with
@@ -53,7 +57,13 @@ from optgesture.prepare import place_object, resolve_robot, scene_of  # noqa: E4
 from optgesture.spec import load_spec, spec_from_dict  # noqa: E402
 
 SHARED = Path("/work/shared/objects")
-TARGETS = {"median_f": 0.85, "min_f": 0.7, "first_share": 0.9, "length_ratio": 1.3}
+TARGETS = {
+    "median_f": 0.85,
+    "min_f": 0.7,
+    "first_share": 0.9,
+    "length_ratio": 1.3,
+    "held_precision": 0.9,
+}
 TECHNIQUES = ("default", "trace", "enclose", "mold", "auto")
 #: Primitives and shared meshes with depth to mold (round or 3D, not flat or boxy).
 ROUND = ("sphere", "cylinder", "cone", "torus")
@@ -181,9 +191,14 @@ def table(rows: list[tuple[str, str, dict]], extra: bool = False) -> str:
 
 def targets(rows: list[dict], extra: bool = False) -> str:
     """The issue's targets against the measured figures (markdown); ``extra``: tolerance."""
-    done = [r for r in rows if r.get("boundary_f") is not None]
-    if not done:
+    measured = [r for r in rows if r.get("boundary_f") is not None]
+    if not measured:
         return "no gesture was measured"
+    # a size gesture holds the extent (two points on the outline): it draws no shape to read
+    held = [r for r in measured if r.get("drew") == "enclose"]
+    done = [r for r in measured if r.get("drew") != "enclose"]
+    if not done:
+        done = measured
     ok = sum(r["status"] == "verified" for r in rows)
     f = [r["boundary_f"] for r in done]
     first = sum(r["true_rank_primitives"] == 1 for r in done) / len(done)
@@ -204,15 +219,22 @@ def targets(rows: list[dict], extra: bool = False) -> str:
         ("... and by a margin >= 0.05 (beyond the recognizer's noise)", "(reported)",
          f"{sum(r['identification_margin'] >= 0.05 for r in done)} of {len(done)}", True),
     ]  # fmt: skip
+    if held and len(done) < len(measured):
+        precision = [r["boundary_precision"] for r in held]
+        checks.append(
+            (f"enclose (size) gestures, {len(held)} (not in the rows above): hands on the "
+             "outline (boundary precision)", f">= {TARGETS['held_precision']}",
+             f"min {min(precision):.2f}", min(precision) >= TARGETS["held_precision"])
+        )  # fmt: skip
     if extra:
-        within = [r["within"] for r in done]
-        share = sum(w * r["n_targets"] for w, r in zip(within, done, strict=True))
-        share /= sum(r["n_targets"] for r in done)
+        within = [r["within"] for r in measured]
+        share = sum(w * r["n_targets"] for w, r in zip(within, measured, strict=True))
+        share /= sum(r["n_targets"] for r in measured)
         checks += [
             ("all targets within verify.position_mm", ">= 95%",
              f"{share:.1%} (worst gesture {min(within):.0%})", share >= 0.95),
             ("gestures solved and verified (no degradation)", "(reported)",
-             f"{ok} of {len(rows)} ({len(rows) - len(done)} not solved)", True),
+             f"{ok} of {len(rows)} ({len(rows) - len(measured)} not solved)", True),
         ]  # fmt: skip
     lines = ["| target | wanted | measured | met |", "|---|---|---|---|"]
     lines += [f"| {a} | {b} | {c} | {'yes' if ok else 'no'} |" for a, b, c, ok in checks]

@@ -43,8 +43,8 @@ def test_a_hand_holding_still_beside_the_object_is_not_read(tmp_path):
     drawing = np.array([[True, False], [True, False], [False, True], [False, True]])
     mask = drawn_mask(times, target_times, drawing)
     audience = _audience(weights=(1.0, 1e-6))
-    whole = reading_metrics(audience, hands, obj.mesh, obj.T_base_object, 0.3, c)
-    read = reading_metrics(audience, hands, obj.mesh, obj.T_base_object, 0.3, c, mask)
+    whole = reading_metrics(audience, hands, obj.mesh, obj.T_base_object, c)
+    read = reading_metrics(audience, hands, obj.mesh, obj.T_base_object, c, mask)
     assert whole["boundary_precision_viewer_0"] < 0.9  # the holds and the ways to them
     assert read["boundary_f_viewer_0"] > 0.98
     assert read["stroke_length_ratio_viewer_0"] == pytest.approx(1.0, abs=0.02)

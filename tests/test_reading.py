@@ -4,17 +4,19 @@ import json
 
 import numpy as np
 import pytest
+import trimesh
 import yaml
 from rich.console import Console
 from typer.testing import CliRunner
 
 from optgesture import cli
 from optgesture.errors import SpecError
-from optgesture.legibility.candidates import shape_candidates
-from optgesture.legibility.reading import reading_metrics
+from optgesture.legibility.candidates import Candidate, Candidates, shape_candidates
+from optgesture.legibility.reading import reading_metrics, viewer_reading
+from optgesture.legibility.recognize import identify
 from optgesture.legibility.viewers import make_audience
 from optgesture.prepare import place_object, resolve_robot
-from optgesture.shapes import PRIMITIVES
+from optgesture.shapes import PRIMITIVES, make_primitive, normalize
 from optgesture.spec import load_spec, spec_from_dict
 from optgesture.spec.load import read_yaml
 from optgesture.spec.schema import AudienceSpec
@@ -85,7 +87,7 @@ def test_the_outline_drawn_reads_well_from_the_front_only(tmp_path):
     """The circle drawn in the y-z plane: the front viewer sees it on the outline (F ~ 1,
     the sphere first); the viewer above sees a line through the middle."""
     obj, c = _ball_parts(tmp_path)
-    m = reading_metrics(_audience(), _front_circle(), obj.mesh, obj.T_base_object, 0.3, c)
+    m = reading_metrics(_audience(), _front_circle(), obj.mesh, obj.T_base_object, c)
     assert m["boundary_f_viewer_0"] > 0.98 and m["identified_as_viewer_0"] == "sphere"
     assert m["true_rank_viewer_0"] == 1 and m["identification_margin_viewer_0"] > 0
     assert m["stroke_length_ratio_viewer_0"] == pytest.approx(1.0, abs=0.02)
@@ -93,16 +95,62 @@ def test_the_outline_drawn_reads_well_from_the_front_only(tmp_path):
     assert m["boundary_f"] == pytest.approx(
         0.5 * (m["boundary_f_viewer_0"] + m["boundary_f_viewer_1"])
     )
-    worst = reading_metrics(
-        _audience("worst"), _front_circle(), obj.mesh, obj.T_base_object, 0.3, c
-    )
+    worst = reading_metrics(_audience("worst"), _front_circle(), obj.mesh, obj.T_base_object, c)
     assert worst["boundary_f"] == m["boundary_f_viewer_1"]
     assert worst["true_rank"] == m["true_rank_viewer_1"]
     assert worst["identification_margin"] == m["identification_margin_viewer_1"]
     front = reading_metrics(
-        _audience(weights=(1.0, 1e-6)), _front_circle(), obj.mesh, obj.T_base_object, 0.3, c
+        _audience(weights=(1.0, 1e-6)), _front_circle(), obj.mesh, obj.T_base_object, c
     )
     assert front["true_rank"] == 1 and front["boundary_f"] > 0.98
+
+
+def _slab(x, y, z):
+    """A box of extents (x, y, z), largest extent 1, as the candidates' unit meshes are."""
+    return normalize(trimesh.creation.box(extents=(x, y, z)), 1.0)[0]
+
+
+def _face_trace(y, z, size=0.3, n=100):
+    """Both hands: the front face's rectangle (y by z of ``size``), as the front viewer sees
+    it, each hand one half (left: top then left side; right: the rest)."""
+    hy, hz = 0.5 * size * y, 0.5 * size * z
+    corners = np.array([[hy, hz], [-hy, hz], [-hy, -hz], [hy, -hz], [hy, hz]])
+    sides = zip(corners[:-1], corners[1:], strict=True)
+    ring = np.concatenate([np.linspace(a, b, n) for a, b in sides])
+    pts = CENTRE + np.column_stack([np.zeros(len(ring)), ring])
+    half = len(pts) // 2
+    return np.stack([pts[:half], pts[half : 2 * half]], axis=1)
+
+
+def test_a_shape_reads_as_any_candidate_with_its_silhouette_at_any_size():
+    """Issue 16: a brick's face (2:1) seen from the front is what a larger slab with a 2:1
+    face shows too: the viewer cannot tell them apart, so reading the trace as the slab is
+    reading it right. A slab with a square face is not alike. Every template is read the
+    same way (the object's too): the brick and its twin under another name tie exactly."""
+    brick = _slab(0.3, 1.0, 0.5)
+    shapes = (
+        Candidate("brick", brick, True, False),
+        Candidate("twin", brick.copy(), True, False),
+        Candidate("slab", _slab(1.0, 0.8, 0.4), True, True),  # a 2:1 face, 0.8 of the size
+        Candidate("square", _slab(1.0, 0.6, 0.6), True, True),
+        Candidate("sphere", make_primitive("sphere"), True, True),
+    )
+    audience = _audience(weights=(1.0, 1e-9))
+    T = np.eye(4)
+    T[:3, 3] = CENTRE
+    r = viewer_reading(
+        audience.viewers[0],
+        list(np.moveaxis(_face_trace(1.0, 0.5), 1, 0)),
+        brick.copy().apply_scale(0.3),
+        T,
+        Candidates(shapes, "brick"),
+    )
+    assert r.distances["brick"] == r.distances["twin"]
+    assert "slab" in r.alike and "twin" in r.alike
+    assert "square" not in r.alike and "sphere" not in r.alike
+    one = identify(r.distances, "brick", r.alike)
+    assert one.true_rank == 1 and one.margin > 0.3
+    assert min(r.distances, key=r.distances.get) in {"brick", "twin", "slab"}
 
 
 @pytest.fixture(scope="module")

@@ -75,7 +75,7 @@ def _primitive_margin(mesh, R, true):
     shapes = [Candidate(true, normalize(mesh, 1.0)[0], True, True)]
     shapes += [Candidate(p, make_primitive(p), True, True) for p in PRIMITIVES if p != true]
     paths = [np.vstack([path, path[:1]])]  # the contour, closed, as the hand's path
-    r = viewer_reading(viewer, paths, mesh, T, 0.3, Candidates(tuple(shapes), true))
+    r = viewer_reading(viewer, paths, mesh, T, Candidates(tuple(shapes), true))
     return identify(r.distances, true).margin
 
 
@@ -121,9 +121,10 @@ def test_a_brick_is_seen_along_a_face_normal():
 )
 def test_the_view_reads_as_the_object_among_the_primitives(name, params, no_lower):
     """The recognizer's margin of the chosen view's silhouette, drawn exactly, among the
-    primitives, measured as the reading does (the others turned like the object, seen in
-    perspective): the object reads first by far, and no less than in the old view where
-    the old view was not a truer one."""
+    primitives, measured as the reading does (the others turned like the object; every
+    template, the object's too, seen along the viewer's line): the object reads first by
+    far, and no less than in the old view where the old view was not a truer one (within
+    the recognizer's noise: one square listed from two vertices reads 1.5% apart)."""
     mesh = _mesh(name, **params)
     old = best_view(mesh, TOWARD, exclude=name)
     new = ty.typical_view(mesh, TOWARD, exclude=name)
@@ -131,7 +132,7 @@ def test_the_view_reads_as_the_object_among_the_primitives(name, params, no_lowe
     m_new = _primitive_margin(mesh, new.rotation, name)
     assert m_new > 0.5, (m_old, m_new)
     if no_lower:
-        assert m_new >= m_old - 0.01, (m_old, m_new)
+        assert m_new >= m_old - 0.02, (m_old, m_new)
 
 
 def test_a_cylinder_is_not_seen_as_a_box():

@@ -72,7 +72,7 @@ def legibility_metrics(
         drawn = None if drawing is None else drawn_mask(t[inside][fid], *drawing)
         out.update(
             reading_metrics(
-                audience, hands, obj.mesh, obj.T_base_object, obj.size, candidates, drawn
+                audience, hands, obj.mesh, obj.T_base_object, candidates, drawn
             )
         )
     return out

@@ -26,12 +26,14 @@ from optgesture.legibility.contour import (
     Rings,
     boundary_f,
     region_rings,
+    resample,
     ring_length,
     viewer_contour,
 )
 from optgesture.legibility.drawn import drawn_pieces
 from optgesture.legibility.recognize import (
     Identification,
+    N,
     cloud,
     greedy_distance,
     identify,
@@ -101,12 +103,27 @@ def _seen(c: Candidate, R_cam_object: np.ndarray) -> tuple[Rings, np.ndarray | N
     return _TEMPLATES[key]
 
 
+def _normalized(unit: Rings) -> Rings:
+    """A contour moved and scaled as the recognizer's clouds are: centroid 0, RMS radius 1.
+
+    Two candidates whose silhouettes are one shape at different sizes (a box and a domino
+    seen face-on, a cube and a cylinder from the side) then coincide, as they do for the
+    recognizer, which cannot tell them apart either.
+    """
+    if not unit:
+        return []
+    spacing = sum(ring_length(r) for r in unit) / (4 * N)
+    pts = np.concatenate([resample(r, spacing, closed=True) for r in unit])
+    centre = pts.mean(axis=0)
+    scale = float(np.sqrt(((pts - centre) ** 2).sum(axis=1).mean()))
+    return [(r - centre) / max(scale, 1e-12) for r in unit]
+
+
 def viewer_reading(
     viewer: Viewer,
     paths: list[np.ndarray],
     obj_mesh,  # noqa: ANN001 - trimesh.Trimesh
     T_base_object: np.ndarray,
-    size: float,
     candidates: Candidates,
 ) -> ViewerReading:
     """One viewer's reading of the hands' paths.
@@ -117,7 +134,6 @@ def viewer_reading(
             the stroke, base frame [m].
         obj_mesh: the traced object's mesh (object frame) [m].
         T_base_object: (4, 4) its pose.
-        size: its largest extent [m] (the candidates are scaled to it).
         candidates: the shapes it may read as.
 
     """
@@ -128,14 +144,18 @@ def viewer_reading(
     ratio = drawn_len / max(sum(ring_length(r) for r in rings), 1e-12)
     trace = cloud(drawn)
     distances, alike = {}, set()
+    seen = {
+        c.name: _seen(c, viewer.R_base_cam.T @ (T_base_object[:3, :3] if c.turned else I3))
+        for c in candidates.shapes
+    }
+    own = _normalized(seen[candidates.true][0]) if candidates.true in seen else []
     for c in candidates.shapes:
-        if c.name == candidates.true:
-            distances[c.name] = greedy_distance(trace, template_clouds(rings))
-            continue
-        unit, clouds = _seen(c, viewer.R_base_cam.T @ (T_base_object[:3, :3] if c.turned else I3))
+        unit, clouds = seen[c.name]
         distances[c.name] = greedy_distance(trace, clouds) if unit else np.inf
-        shape = [np.vstack([r, r[:1]]) * size for r in unit]
-        if unit and boundary_f(shape, rings).f >= ALIKE:
+        if c.name == candidates.true or not unit or not own:
+            continue
+        shape = [np.vstack([r, r[:1]]) for r in _normalized(unit)]
+        if boundary_f(shape, own).f >= ALIKE:
             alike.add(c.name)
     prims = tuple(c.name for c in candidates.shapes if c.primitive or c.name == candidates.true)
     return ViewerReading(rings, score, float(ratio), distances, prims, frozenset(alike))
@@ -155,7 +175,6 @@ def reading_metrics(
     hands: np.ndarray,
     obj_mesh,  # noqa: ANN001 - trimesh.Trimesh
     T_base_object: np.ndarray,
-    size: float,
     candidates: Candidates,
     drawn: np.ndarray | None = None,
 ) -> dict[str, float | int | str]:
@@ -166,7 +185,6 @@ def reading_metrics(
         hands: (T, n, 3) the hands' positions over the stroke, base frame [m].
         obj_mesh: the traced object's mesh (object frame) [m].
         T_base_object: (4, 4) its pose.
-        size: its largest extent [m].
         candidates: the shapes it may read as.
         drawn: (T, n) whether each hand draws at each sample
             (:func:`optgesture.legibility.drawn.drawn_mask`): only the drawn pieces of the
@@ -187,7 +205,7 @@ def reading_metrics(
     else:
         paths = [p for e in range(hands.shape[1]) for p in drawn_pieces(hands[:, e], drawn[:, e])]
     per = [
-        viewer_reading(v, paths, obj_mesh, T_base_object, size, candidates)
+        viewer_reading(v, paths, obj_mesh, T_base_object, candidates)
         for v in audience.viewers
     ]
     out: dict[str, float | int | str] = {}
