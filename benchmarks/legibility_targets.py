@@ -197,32 +197,32 @@ def targets(rows: list[dict], extra: bool = False) -> str:
     # a size gesture holds the extent (two points on the outline): it draws no shape to read
     held = [r for r in measured if r.get("drew") == "enclose"]
     done = [r for r in measured if r.get("drew") != "enclose"]
-    if not done:
-        done = measured
     ok = sum(r["status"] == "verified" for r in rows)
-    f = [r["boundary_f"] for r in done]
-    first = sum(r["true_rank_primitives"] == 1 for r in done) / len(done)
-    ratio = [r["stroke_length_ratio"] for r in done]
-    short = sum(x <= TARGETS["length_ratio"] for x in ratio) / len(done)
-    low = sum(x < TARGETS["min_f"] for x in f)
-    checks = [
-        ("median boundary F", f">= {TARGETS['median_f']}", f"{statistics.median(f):.2f}",
-         statistics.median(f) >= TARGETS["median_f"]),
-        ("gestures with F < 0.7", "0", f"{low} of {len(done)}", low == 0),
-        ("object first among primitives", f">= {TARGETS['first_share']:.0%}", f"{first:.0%}",
-         first >= TARGETS["first_share"]),
-        ("stroke / contour length", f"<= {TARGETS['length_ratio']}x",
-         f"median {statistics.median(ratio):.2f}x, max {max(ratio):.2f}x, {short:.0%} within",
-         max(ratio) <= TARGETS["length_ratio"]),
-        ("object first among all candidates", "(reported)",
-         f"{sum(r['true_rank'] == 1 for r in done)} of {len(done)}", True),
-        ("... and by a margin >= 0.05 (beyond the recognizer's noise)", "(reported)",
-         f"{sum(r['identification_margin'] >= 0.05 for r in done)} of {len(done)}", True),
-    ]  # fmt: skip
-    if held and len(done) < len(measured):
+    checks = []
+    if done:
+        f = [r["boundary_f"] for r in done]
+        first = sum(r["true_rank_primitives"] == 1 for r in done) / len(done)
+        ratio = [r["stroke_length_ratio"] for r in done]
+        short = sum(x <= TARGETS["length_ratio"] for x in ratio) / len(done)
+        low = sum(x < TARGETS["min_f"] for x in f)
+        checks += [
+            ("median boundary F", f">= {TARGETS['median_f']}", f"{statistics.median(f):.2f}",
+             statistics.median(f) >= TARGETS["median_f"]),
+            ("gestures with F < 0.7", "0", f"{low} of {len(done)}", low == 0),
+            ("object first among primitives", f">= {TARGETS['first_share']:.0%}", f"{first:.0%}",
+             first >= TARGETS["first_share"]),
+            ("stroke / contour length", f"<= {TARGETS['length_ratio']}x",
+             f"median {statistics.median(ratio):.2f}x, max {max(ratio):.2f}x, {short:.0%} within",
+             max(ratio) <= TARGETS["length_ratio"]),
+            ("object first among all candidates", "(reported)",
+             f"{sum(r['true_rank'] == 1 for r in done)} of {len(done)}", True),
+            ("... and by a margin >= 0.05 (beyond the recognizer's noise)", "(reported)",
+             f"{sum(r['identification_margin'] >= 0.05 for r in done)} of {len(done)}", True),
+        ]  # fmt: skip
+    if held:
         precision = [r["boundary_precision"] for r in held]
         checks.append(
-            (f"enclose (size) gestures, {len(held)} (not in the rows above): hands on the "
+            (f"enclose (size) gestures, {len(held)} (not in the shape rows): hands on the "
              "outline (boundary precision)", f">= {TARGETS['held_precision']}",
              f"min {min(precision):.2f}", min(precision) >= TARGETS["held_precision"])
         )  # fmt: skip
