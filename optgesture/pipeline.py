@@ -47,6 +47,7 @@ from optgesture.spec import LoadedSpec, load_spec, spec_from_dict
 from optgesture.stopwatch import recording, stage
 from optgesture.timing import TimedPath
 from optgesture.timing.checks import stroke_interval, timing_checks
+from optgesture.timing.motion import motion_metrics
 from optgesture.timing.phases import Schedule, schedule
 from optgesture.timing.smoothness import trajectory_jerk
 from optgesture.verify import Report, verify_collisions
@@ -339,6 +340,8 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
             )
         )
         metrics["dimensionless_jerk"] = trajectory_jerk(timed)
+        drawing = (target_times, samples.drawn(goals.indices))
+        metrics.update(motion_metrics(robot, timed, plan.stroke, drawing))
     report = Report(tuple(checks), report.targets, metrics)
     log.info("%s: %s", loaded.name, report.summary())
     return Result(loaded, robot, obj, samples, goals, path, timed, report, audience, plan)

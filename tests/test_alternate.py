@@ -185,3 +185,15 @@ def test_nao_box_traced_closes_its_contour(nao_box):
 def test_nao_box_traced_reads_as_its_outline(nao_box):
     assert nao_box.report.metrics["boundary_f"] >= 0.85
     assert nao_box.report.metrics["boundary_recall"] >= 0.9
+
+
+def test_the_holding_hand_is_measured_only_where_it_draws(torus):
+    """The right hand draws the outline with the left, then swings out to its hold (0.7 m/s)
+    while the left draws the hole: its motion figures leave the swing out."""
+    from optgesture.timing.motion import motion_metrics
+
+    m = torus.report.metrics
+    whole = motion_metrics(torus.robot, torus.timed, torus.schedule.stroke)  # as if it drew
+    assert whole["stroke_speed_peaks_right"] > m["stroke_speed_peaks_right"] >= 1
+    assert whole["stroke_sparc_right"] < m["stroke_sparc_right"]
+    assert whole["stroke_sparc_left"] == m["stroke_sparc_left"]  # the left draws throughout

@@ -85,6 +85,11 @@ def test_index_has_one_row_per_problem_in_order(serial, jobs):
     assert float(good["position_error_max_mm"]) == pytest.approx(m["position_error_max_mm"])
     assert float(good["duration_s"]) == pytest.approx(doc["times"][-1], abs=0.01)
     assert good["robot"] == "pr2" and int(good["n_targets"]) == 16
+    assert float(good["stroke_sparc"]) == pytest.approx(m["stroke_sparc"])
+    assert int(good["stroke_speed_peaks"]) == m["stroke_speed_peaks"]
+    cols = list(index[0])
+    motion = cols.index("stroke_sparc")
+    assert cols[motion - 1] == "dimensionless_jerk" and cols[motion + 3] == "power_law_r"
     assert index[1]["position_error_max_mm"] == ""  # did not solve: empty cells
 
 

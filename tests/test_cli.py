@@ -201,6 +201,22 @@ def test_solve_summary_shows_the_effort(solved):
     assert f"% / {100 * share:.0f}% of the limits" in text
 
 
+def test_solve_summary_shows_the_motion(solved):
+    """The stroke's motion figures: in the file per hand and combined, and one summary row."""
+    result, out = solved
+    (path,) = out.iterdir()
+    m = json.loads(path.read_text())["verification"]["metrics"]
+    for key in ("stroke_sparc", "stroke_speed_peaks", "power_law_exponent", "power_law_r"):
+        hands = [m[f"{key}_{hand}"] for hand in ("left", "right")]
+        assert m[key] in hands  # the worst hand's (a mirror pair: both alike)
+    assert m["stroke_sparc"] < -1.4 and m["stroke_speed_peaks"] >= 1
+    assert 0 < m["stroke_velocity_ratio"] <= m["peak_velocity_ratio"]
+    text = ANSI.sub("", result.stdout if result.exit_code == 0 else result.output)
+    row = next(ln for ln in text.splitlines() if "SPARC" in ln)
+    assert "motion" in row and f"SPARC {m['stroke_sparc']:.2f}" in row
+    assert f"{m['stroke_speed_peaks']} speed peak" in row
+
+
 def test_info_on_solved_trajectory(solved):
     _, out = solved
     (path,) = out.iterdir()

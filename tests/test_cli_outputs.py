@@ -39,12 +39,24 @@ def one_line_error(res, *words):
         assert w in lines[0]
 
 
+def test_corner_stops_split_the_stroke_into_speed_peaks(result):
+    """The box's hands stop at its corners: each piece between stops is a speed peak at least."""
+    m = result.report.metrics
+    stops = result.samples.stops
+    assert stops  # the traced box outline stops at its corners
+    for hand in result.robot.effector_names:
+        assert m[f"stroke_speed_peaks_{hand}"] >= len(stops) + 1
+        assert m[f"stroke_sparc_{hand}"] < -2.0  # several sub-movements
+    assert m["stroke_acceleration_ratio"] <= m["peak_acceleration_ratio"] + 1e-12
+
+
 def test_view_writes_page_and_plots(traj, tmp_path):
     page = tmp_path / "gesture.html"
     res = runner.invoke(app, ["view", str(traj), "-o", str(page), "--plots"])
     assert res.exit_code == 0, res.output
     assert page.stat().st_size > 1e6
-    assert {p.name for p in tmp_path.glob("*.png")} == {"joints.png", "paths.png", "viewer.png"}
+    pngs = {p.name for p in tmp_path.glob("*.png")}
+    assert pngs == {"joints.png", "paths.png", "viewer.png", "speed.png"}
 
 
 @pytest.mark.parametrize(
@@ -255,7 +267,7 @@ def test_solve_moves_an_earlier_verified_trajectory_aside_and_back(result, tmp_p
     out = tmp_path / "out"
     assert _solve_as(monkeypatch, result, out).exit_code == 0
     first = (out / "trajectory.json").read_bytes()
-    for name in ("joints.png", "paths.png", "viewer.png", "gesture.html"):  # of that result
+    for name in ("joints.png", "paths.png", "viewer.png", "speed.png", "gesture.html"):
         (out / name).write_bytes(b"earlier")
     res = _solve_as(monkeypatch, _unverified(result), out)
     assert res.exit_code == 1, res.output

@@ -13,7 +13,8 @@ import optgesture
 from optgesture.io import atomic
 from optgesture.io.trajectory import read_trajectory, write_trajectory
 from optgesture.spec import spec_from_dict
-from optgesture.viz import plots
+from optgesture.timing import motion
+from optgesture.viz import plots, speed
 from tests.utils import PROBLEMS, ROOT, baseline_problem
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
@@ -63,20 +64,20 @@ def test_blank_image_fails_the_check(tmp_path):
         check_png(blank)
 
 
-@pytest.mark.parametrize("kind", ["joints", "paths", "viewer"])
+@pytest.mark.parametrize("kind", ["joints", "paths", "viewer", "speed"])
 def test_each_plot_is_a_valid_drawn_png(doc, tmp_path, kind):
-    fn = getattr(plots, f"plot_{kind}")
+    fn = getattr(plots if kind != "speed" else speed, f"plot_{kind}")
     out = tmp_path / f"{kind}.png"
     assert fn(doc, out) == out
     check_png(out)
     assert no_leftovers(tmp_path)
 
 
-def test_write_plots_writes_all_three(doc, tmp_path):
+def test_write_plots_writes_all_four(doc, tmp_path):
     folder = tmp_path / "new" / "plots"  # created if missing
     paths = plots.write_plots(doc, folder)
-    assert [p.name for p in paths] == ["joints.png", "paths.png", "viewer.png"]
-    assert sorted(p.name for p in folder.iterdir()) == ["joints.png", "paths.png", "viewer.png"]
+    assert [p.name for p in paths] == ["joints.png", "paths.png", "viewer.png", "speed.png"]
+    assert sorted(p.name for p in folder.iterdir()) == sorted(p.name for p in paths)
     imgs = [check_png(p) for p in paths]
     assert imgs[0].shape[1] >= 1000  # two arm columns side by side
 
@@ -248,3 +249,21 @@ def test_the_viewer_plot_leaves_a_holes_opening_unfilled():
     assert at(0.0, 0.0) > 200  # the opening: white
     assert at(0.75, 0.0) < 50 and at(0.0, -0.75) < 50  # the ring: black
     assert at(1.5, 0.0) > 200
+
+
+def test_speed_plot_data_is_the_hands_speed(doc):
+    """Speeds from the document's samples, against Pinocchio's tool frames differentiated."""
+    names, sp, curvature, drawing = speed.hand_speeds(doc)
+    t = doc["times"]
+    paths = plots.effector_paths(doc, len(t))  # (n, T, 3), frame by frame
+    expected = np.linalg.norm(np.gradient(paths, t[1] - t[0], axis=1, edge_order=2), axis=2).T
+    np.testing.assert_allclose(sp, expected, atol=1e-9)
+    start, end = doc["timing"]["stroke"]
+    inside = (t >= start) & (t <= end)
+    assert drawing[inside].all() and not drawing[~inside].any()  # both hands draw the outline
+    assert np.isnan(curvature[0]).all()  # at rest: undefined
+    # the stroke's SPARC from the document's own samples: the metric's, within its sampling
+    m = doc["verification"]["metrics"]
+    for k, name in enumerate(names):
+        own = motion.sparc(sp[inside, k], 1 / (t[1] - t[0]))
+        assert own == pytest.approx(m[f"stroke_sparc_{name}"], abs=0.05)

@@ -27,8 +27,10 @@ def small(tmp_path_factory):
 
 def test_score_is_one_on_the_reference_and_follows_priorities():
     ref = {"tracking": 2.0, "legibility": 0.04, "smoothness": 1e5, "duration": 0.0}
-    ref |= {"boundary": 0.5, "identification": 0.4}
-    prios = dict.fromkeys(TERMS, 1.0) | {"boundary": 0.0, "identification": 0.0}
+    ref |= {"boundary": 0.5, "identification": 0.4, "sparc": 1.7, "power_law": 0.03}
+    prios = dict.fromkeys(TERMS, 1.0) | dict.fromkeys(
+        ("boundary", "identification", "sparc", "power_law"), 0.0
+    )
     assert score(ref, ref, prios) == pytest.approx(1.0)
     better = dict(ref, tracking=1.0)
     expected = (1.0 + FLOORS["tracking"]) / (2.0 + FLOORS["tracking"])
@@ -39,6 +41,10 @@ def test_score_is_one_on_the_reference_and_follows_priorities():
     only_boundary = dict.fromkeys(TERMS, 0.0) | {"boundary": 1.0}
     assert score(legible, ref, only_boundary) == pytest.approx(0.21 / 0.51)
     assert score(legible, ref, prios) == pytest.approx(1.0)  # not asked for
+    smoother = dict(ref, sparc=1.5, power_law=0.0)  # SPARC -1.7 -> -1.5, exponent -1/3
+    only_motion = dict.fromkeys(TERMS, 0.0) | {"sparc": 1.0, "power_law": 1.0}
+    assert score(smoother, ref, only_motion) == pytest.approx((1.51 / 1.71 + 0.01 / 0.04) / 2)
+    assert score(smoother, ref, prios) == pytest.approx(1.0)
 
 
 def test_parse_priorities():
@@ -49,8 +55,11 @@ def test_parse_priorities():
         "duration": 0.0,
         "boundary": 0.0,
         "identification": 0.0,
+        "sparc": 0.0,
+        "power_law": 0.0,
     }
     assert parse_priorities(["boundary=1"])["boundary"] == 1.0
+    assert parse_priorities(["sparc=1"])["sparc"] == 1.0
     for bad, msg in [
         (["speed=1"], "unknown term 'speed'; terms are: tracking"),
         (["tracking"], "TERM=VALUE"),
@@ -99,6 +108,8 @@ def test_terms_of_a_solved_result(small):
     assert terms["boundary"] == pytest.approx(1 - m["boundary_f"]) and 0 <= terms["boundary"] < 1
     margin = m["identification_margin"]
     assert terms["identification"] == pytest.approx((1 - margin) / 2) and -1 <= margin <= 1
+    assert terms["sparc"] == pytest.approx(-m["stroke_sparc"]) and terms["sparc"] > 1.4
+    assert terms["power_law"] == pytest.approx(abs(m["power_law_exponent"] + 1 / 3))
 
 
 def _record(calls: list):

@@ -3,9 +3,10 @@
 Columns: ``name``, ``status`` (verified, unverified, failed, invalid, error, write_failed),
 ``message``, then the solve's figures (robot, object, iterations, times [s] (the wall time,
 then its share per stage: :mod:`optgesture.stopwatch`), durations [s], errors [mm], [deg],
-legibility, dimensionless jerk...) in a fixed order, then any other metric sorted by
-name. A problem that did not solve leaves its metric cells empty. Floats are written with
-Python's shortest round-trip ``repr``; ``pandas.read_csv`` reads the file as is.
+legibility, dimensionless jerk, the stroke's motion (:mod:`optgesture.timing.motion`)...) in
+a fixed order, then any other metric sorted by name. A problem that did not solve leaves its
+metric cells empty. Floats are written with Python's shortest round-trip ``repr``;
+``pandas.read_csv`` reads the file as is.
 
 A text cell that a spreadsheet would read as a formula (it starts with ``=``, ``+``, ``-``,
 ``@``, a tab or a carriage return: a problem or robot named ``=HYPERLINK(...)``) is written
@@ -58,6 +59,12 @@ FIRST = (
     "true_rank_primitives",
     "identification_margin",
     "dimensionless_jerk",
+    "stroke_sparc",
+    "stroke_speed_peaks",
+    "power_law_exponent",
+    "power_law_r",
+    "stroke_velocity_ratio",
+    "stroke_acceleration_ratio",
     "min_effector_distance_m",
     "peak_velocity_ratio",
     "peak_acceleration_ratio",

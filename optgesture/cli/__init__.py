@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import logging
+import math
 import signal
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated
@@ -141,6 +142,24 @@ def _reading_line(m: dict, suffix: str) -> str:
     )
 
 
+def _motion_line(m: dict) -> str:
+    """The stroke's motion figures (the worst hand's), as a line of the summary."""
+    peaks = m["stroke_speed_peaks"]
+    law = (
+        f"power law exponent {m['power_law_exponent']:+.2f} (r {m['power_law_r']:+.2f}; "
+        "humans -0.33)"
+        if math.isfinite(m["power_law_exponent"])
+        else "power law not fitted"
+    )
+    if m.get("power_law_note"):
+        law += f" [{escape(str(m['power_law_note']))}]"
+    return (
+        f"SPARC {m['stroke_sparc']:.2f}, {peaks} speed peak{'s' if peaks != 1 else ''}; {law}; "
+        f"stroke at {100 * m['stroke_velocity_ratio']:.0f}% / "
+        f"{100 * m['stroke_acceleration_ratio']:.0f}% of the velocity / acceleration limits"
+    )
+
+
 def _print_result(result) -> None:  # noqa: ANN001 - Result, imported lazily
     from optgesture.degrade import short_value
 
@@ -198,6 +217,8 @@ def _print_result(result) -> None:  # noqa: ANN001 - Result, imported lazily
         f"{100 * m['peak_acceleration_ratio']:.0f}% / "
         f"{100 * m['peak_effort_ratio']:.0f}% of the limits",
     )
+    if "stroke_sparc" in m:
+        table.add_row("motion", _motion_line(m))
     if result.robot.n_effectors > 1:
         table.add_row("closest hands", f"{1e3 * m['min_effector_distance_m']:.0f} mm")
     for c in result.report.checks:

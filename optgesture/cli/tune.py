@@ -34,7 +34,7 @@ def tune(
         typer.Option(
             "--priority",
             help="TERM=VALUE: tracking, legibility, smoothness, duration (1 unless given); "
-            "boundary, identification (0 unless given).",
+            "boundary, identification, sparc, power_law (0 unless given).",
         ),
     ] = None,
     param: Annotated[

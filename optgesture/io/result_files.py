@@ -36,7 +36,7 @@ VERIFIED_FILE = "trajectory.json"
 UNVERIFIED_FILE = "trajectory.unverified.json"
 PREVIOUS_FILE = "trajectory.previous.json"
 #: files that describe one result (the plots, the playback page)
-PER_RESULT = ("joints.png", "paths.png", "viewer.png", "gesture.html")
+PER_RESULT = ("joints.png", "paths.png", "viewer.png", "speed.png", "gesture.html")
 
 
 def trajectory_name(verified: bool) -> str:

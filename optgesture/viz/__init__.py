@@ -1,4 +1,4 @@
-"""Visualization of trajectory files; :mod:`optgesture.viz.plots` draws PNG plots.
+"""Visualization of trajectory files; :mod:`optgesture.viz.plots` (and ``speed``) draw PNGs.
 
 The plotting names below are imported lazily, so ``import optgesture.viz`` does not import
 matplotlib (about 0.5 s); the first use of a plotting function does.
@@ -18,11 +18,13 @@ if TYPE_CHECKING:
         project_to_viewer,
         write_plots,
     )
+    from optgesture.viz.speed import plot_speed
 
 __all__ = [
     "effector_paths",
     "plot_joints",
     "plot_paths",
+    "plot_speed",
     "plot_viewer",
     "project_to_viewer",
     "write_plots",
@@ -32,5 +34,6 @@ __all__ = [
 def __getattr__(name: str) -> Any:
     """Import the plotting functions on first access."""
     if name in __all__:
-        return getattr(importlib.import_module("optgesture.viz.plots"), name)
+        module = "speed" if name == "plot_speed" else "plots"
+        return getattr(importlib.import_module(f"optgesture.viz.{module}"), name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -1,5 +1,7 @@
 """PNG plots of a trajectory document: joint curves, 3D hand paths, the viewer's image plane.
 
+(The hands' speed and curvature: :mod:`optgesture.viz.speed`.)
+
 Every function takes the document returned by :func:`optgesture.io.trajectory.read_trajectory`
 and writes one PNG atomically (rendered to bytes first, then
 :func:`optgesture.io.atomic.write_atomic`), so a failed plot never leaves a partial file.
@@ -32,7 +34,12 @@ logger = logging.getLogger(__name__)
 
 DPI = 100
 MAX_SAMPLES = 400  # forward-kinematics samples per hand drawn in the path plots
-PLOT_FILES = {"joints": "joints.png", "paths": "paths.png", "viewer": "viewer.png"}
+PLOT_FILES = {
+    "joints": "joints.png",
+    "paths": "paths.png",
+    "viewer": "viewer.png",
+    "speed": "speed.png",
+}
 _HAND_COLORS = ("#e4572e", "#2e86ab", "#76b041", "#f3a712")  # as the playback page
 
 
@@ -337,12 +344,16 @@ def _draw_viewer(doc: dict[str, Any], scene: Scene, path: str | Path, dpi: int) 
 
 
 def write_plots(doc: dict[str, Any], folder: str | Path, dpi: int = DPI) -> list[Path]:
-    """Write ``joints.png``, ``paths.png`` and ``viewer.png`` into a folder (created if needed).
+    """Write ``joints.png``, ``paths.png``, ``viewer.png`` and ``speed.png`` into a folder.
+
+    The folder is created if needed.
 
     Returns:
         The written paths, in that order.
 
     """
+    from optgesture.viz.speed import plot_speed  # (it imports this module)
+
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     scene = _scene(doc, MAX_SAMPLES)  # forward kinematics once for both path plots
@@ -350,4 +361,5 @@ def write_plots(doc: dict[str, Any], folder: str | Path, dpi: int = DPI) -> list
         plot_joints(doc, folder / PLOT_FILES["joints"], dpi),
         _draw_paths(doc, scene, folder / PLOT_FILES["paths"], dpi),
         _draw_viewer(doc, scene, folder / PLOT_FILES["viewer"], dpi),
+        plot_speed(doc, folder / PLOT_FILES["speed"], dpi),
     ]
