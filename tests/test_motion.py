@@ -128,6 +128,7 @@ def test_a_hand_is_measured_only_where_it_draws():
     one = sparc(bell(t[t <= 1.0], 0.0, 1.0), RATE)
     assert parts.sparc == pytest.approx(one, abs=0.01) and parts.sparc > whole.sparc
     assert measure_hand(t, p, np.zeros(len(t), bool)) is None
+    assert measure_hand(np.full(3, 1.0), p[:3]) is None  # a stroke of one tuple: no duration
     # a straight line has no curvature: no power law, and a reason
     assert math.isnan(parts.law.exponent) and "straight" in parts.law.note
     assert combine([parts, whole])["stroke_speed_peaks"] == 2

@@ -59,6 +59,8 @@ MIN_LOG_SPREAD = math.log(2.0)
 HUMAN_EXPONENT = -1.0 / 3.0
 #: [Hz] rate at which the hands are sampled over the stroke.
 MOTION_RATE = 200.0
+#: The figures given per hand (``<key>_<hand>``) and combined.
+KEYS = ("stroke_sparc", "stroke_speed_peaks", "power_law_exponent", "power_law_r")
 
 
 def sparc(
@@ -239,12 +241,13 @@ def measure_hand(
         mask: (T,) whether it draws at each sample; None: everywhere.
 
     Returns:
-        The figures, or None when the hand draws nowhere (3 samples at least).
+        The figures, or None when the hand draws nowhere (3 samples at least) or the times
+        span no duration.
 
     """
     t = np.asarray(times, float)
     pieces = runs(np.ones(len(t), bool) if mask is None else mask)
-    if not pieces:
+    if not pieces or t[-1] <= t[0]:  # (a stroke of one tuple has no duration)
         return None
     rate = 1.0 / float(t[1] - t[0])
     scores, spans, peaks, speeds, bends = [], [], 0, [], []
@@ -310,21 +313,13 @@ def motion_metrics(
     for e, name in enumerate(robot.effector_names):
         h = measure_hand(t, hands[:, e], None if mask is None else mask[:, e])
         if h is None:
-            notes.append(f"{name}: does not draw")
-            out.update(
-                dict.fromkeys(
-                    (f"{k}_{name}" for k in ("stroke_sparc", "stroke_speed_peaks")), math.nan
-                )
-            )
-            out[f"power_law_exponent_{name}"] = out[f"power_law_r_{name}"] = math.nan
+            notes.append(f"{name}: does not draw" if t[-1] > t[0] else "no stroke to measure")
+            out.update({f"{k}_{name}": math.nan for k in KEYS})
             continue
         measured.append(h)
         if h.law.note:
             notes.append(f"{name}: {h.law.note}")
-        out[f"stroke_sparc_{name}"] = h.sparc
-        out[f"stroke_speed_peaks_{name}"] = h.peaks
-        out[f"power_law_exponent_{name}"] = h.law.exponent
-        out[f"power_law_r_{name}"] = h.law.r
+        out.update({f"{k}_{name}": v for k, v in combine([h]).items()})
     out.update(combine(measured))
     out["power_law_note"] = "; ".join(notes)
     inside = (timed.times >= stroke[0] - 1e-9) & (timed.times <= stroke[1] + 1e-9)

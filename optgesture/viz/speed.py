@@ -41,8 +41,10 @@ def hand_speeds(doc: dict[str, Any]) -> tuple[list[str], np.ndarray, np.ndarray,
     slow = speed < REST_SPEED * speed.max(axis=0, keepdims=True)
     curvature = np.where(slow | ~np.isfinite(curvature), np.nan, curvature)
     drawing = np.ones(speed.shape, bool)
-    tuples = sorted({g["tuple"] for e in effs for g in e.get("targets", [])})
-    if tuples:  # the targets' times and drawing flags, per tuple (as the trajectory file has)
+    targets = [g for e in effs for g in e.get("targets", [])]
+    tuples = sorted({g["tuple"] for g in targets if "tuple" in g})
+    # the targets' times and drawing flags, per tuple (as the trajectory file has them)
+    if tuples and all("tuple" in g and "time" in g for g in targets):
         times = np.zeros(len(tuples))
         flags = np.ones((len(tuples), len(effs)), bool)
         row = {m: i for i, m in enumerate(tuples)}
