@@ -132,7 +132,7 @@ def table(rows: list[tuple[str, str, dict]], base: dict[str, dict]) -> str:
     """The per-solve table (markdown); ratios against ``base`` (the optimal rows by problem)."""
     head = (
         "| problem | profile | status | drew | stroke [s] | x optimal | exponent | r | SPARC "
-        "| peaks | stops | stroke vel | stroke acc | peak acc | comfort acc | DLJ "
+        "| peaks | stops | stroke vel | stroke acc | peak acc | comfort vel / acc | DLJ "
         "| retime [s] | x optimal |"
     )
     lines = [head, "|" + "---|" * 18]
@@ -152,7 +152,8 @@ def table(rows: list[tuple[str, str, dict]], base: dict[str, dict]) -> str:
             f"| {_f(r.get('stops'), 'd')} | {_f(r.get('stroke_velocity_ratio'), '.0%')} "
             f"| {_f(r.get('stroke_acceleration_ratio'), '.0%')} "
             f"| {_f(r.get('peak_acceleration_ratio'), '.0%')} "
-            f"| {_f(r.get('comfort_acceleration'), '.0%')} "
+            f"| {_f(r.get('comfort_velocity'), '.0%')} / "
+            f"{_f(r.get('comfort_acceleration'), '.0%')} "
             f"| {_f(r.get('dimensionless_jerk'), '.3g')} | {_f(r.get('retime_s'), '.3f')} "
             f"| {ratio('retime_s')} |"
         )
@@ -256,8 +257,8 @@ def main() -> int:
         "SPARC: spectral arc length of the hand speed (minimum jerk -1.41); each the worst "
         "hand's over its drawn part of the stroke (optgesture/timing/motion.py). stroke vel / "
         "acc: the stroke's peak joint velocity / acceleration over the limits; peak acc: the "
-        "whole trajectory's; comfort acc: the fraction a human profile keeps to; DLJ: "
-        "dimensionless jerk; retime: Result.stage_times['retime'] (every attempt)"
+        "whole trajectory's; comfort vel / acc: the fractions of the limits a human profile "
+        "keeps to; DLJ: dimensionless jerk; retime: Result.stage_times['retime'] (every attempt)"
     )
     print_footer(started, machine(("optgesture", "toppra", "casadi", "numpy", "scipy")))
     return 0

@@ -27,7 +27,8 @@ def hand_speeds(doc: dict[str, Any]) -> tuple[list[str], np.ndarray, np.ndarray,
     Returns:
         The hands' names, ``speed`` (T, n) [m/s], ``curvature`` (T, n) [1/m] (NaN where the
         hand moves slower than :data:`~optgesture.timing.motion.REST_SPEED` of its peak
-        speed: undefined there), and whether each hand draws at each sample (T, n).
+        speed where it draws, as the power law leaves out), and whether each hand draws at
+        each sample (T, n).
 
     """
     robot = robot_of(doc)
@@ -38,8 +39,6 @@ def hand_speeds(doc: dict[str, Any]) -> tuple[list[str], np.ndarray, np.ndarray,
     t = np.asarray(doc["times"], float)
     hands = robot.effector_positions(angles)[:, cols]
     speed, curvature = hand_kinematics(t, hands)
-    slow = speed < REST_SPEED * speed.max(axis=0, keepdims=True)
-    curvature = np.where(slow | ~np.isfinite(curvature), np.nan, curvature)
     drawing = np.ones(speed.shape, bool)
     targets = [g for e in effs for g in e.get("targets", [])]
     tuples = sorted({g["tuple"] for g in targets if "tuple" in g})
@@ -56,6 +55,10 @@ def hand_speeds(doc: dict[str, Any]) -> tuple[list[str], np.ndarray, np.ndarray,
         stroke = (doc.get("timing") or {}).get("stroke")
         if stroke is not None:  # the way in and out draw nothing
             drawing &= ((t >= stroke[0] - 1e-9) & (t <= stroke[1] + 1e-9))[:, None]
+    # at rest as the metrics take it: below REST_SPEED of the hand's peak where it draws
+    peak = np.where(drawing.any(axis=0), np.where(drawing, speed, 0.0).max(axis=0), speed.max(0))
+    slow = speed < REST_SPEED * peak
+    curvature = np.where(slow | ~np.isfinite(curvature), np.nan, curvature)
     return [e["name"] for e in effs], speed, curvature, drawing
 
 
