@@ -37,7 +37,7 @@ def test_quickstart():
     assert summary["targets"] == 32
     assert summary["free_max_mm"] <= 1.0
     assert 0 < summary["html_mb"] <= 15
-    assert summary["plots"] == ["joints.png", "paths.png", "viewer.png", "speed.png"]
+    assert summary["plots"] == ["joints.png", "paths.png", "speed.png", "viewer.png"]  # sorted
     images = [o for c in nb.cells for o in c.get("outputs", []) if "image/png" in o.get("data", {})]
     assert images, "the viewer plot is displayed"
 

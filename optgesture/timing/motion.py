@@ -15,6 +15,9 @@ figures measure that of the hands, whatever timing made the trajectory (reported
   peak speed or more. A path whose curvature hardly varies (a circle) leaves the slope
   undetermined: when the 10-90% range of log curvature is below :data:`MIN_LOG_SPREAD` (the
   curvature varies by less than a factor 2) the fit is NaN and :attr:`PowerLaw.note` says so.
+- :func:`motion_metrics` adds the stroke's peak joint velocity and acceleration as shares of
+  the limits (the trajectory's own samples; ``peak_*_ratio`` of verification are the whole
+  trajectory's).
 
 The hands are taken from forward kinematics of the trajectory at :data:`MOTION_RATE`, their
 velocity and acceleration by central differences. A hand is measured only where it draws
