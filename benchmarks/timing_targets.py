@@ -83,14 +83,19 @@ def with_profile(data: dict[str, Any], profile: str) -> dict[str, Any]:
     return {**data, "timing": {**(data.get("timing") or {}), "profile": profile}}
 
 
-def problems(quick: bool) -> list[tuple[str, dict[str, Any], Path]]:
-    """(name, spec data, folder) of each problem measured; the say gesture last."""
+def problems(quick: bool, folder: Path) -> list[tuple[str, dict[str, Any], Path]]:
+    """(name, spec data, folder) of each problem measured; the say gesture last.
+
+    Args:
+        quick: only :data:`QUICK`'s problems (and the say gesture).
+        folder: where the say gesture's spec writes an outline's mesh, if it has one.
+
+    """
     out = []
     for path in sorted((ROOT / "problems").glob("*.yaml")):
         if not quick or path.stem in QUICK:
             out.append((path.stem, yaml.safe_load(path.read_text()), path.parent))
     robot = load_robot("pr2")
-    folder = Path(tempfile.mkdtemp(prefix="timing-targets-"))
     out.append(("say: ball", gesture_spec(choose(SAY, robot), robot, folder=folder), folder))
     return out
 
@@ -230,8 +235,11 @@ def main() -> int:
     profiles = ["human", "optimal"] if args.profile == "both" else [args.profile]
     rows: dict[str, list[tuple[str, dict]]] = {p: [] for p in profiles}
     print(f"timing.profile in the schema: {HAS_PROFILE} (default {DEFAULT})")
-    with cache_folder(args.cache_dir, "optgesture-timing-"):
-        todo = problems(args.quick)
+    with (
+        cache_folder(args.cache_dir, "optgesture-timing-"),
+        tempfile.TemporaryDirectory(prefix="timing-targets-") as tmp,
+    ):
+        todo = problems(args.quick, Path(tmp))
         name, data, folder = todo[0]
         measure(name, data, folder, profiles[0])  # warm-up, untimed: imports, first calls
         for i, (name, data, folder) in enumerate(todo):
