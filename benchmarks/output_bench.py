@@ -85,7 +85,7 @@ def main() -> None:
     write_plots(doc, folder / "warm")
 
     t_html, page = timed(lambda: write_playback(doc, folder / "gesture.html"), args.repeats)
-    t_plots, _ = timed(lambda: write_plots(doc, folder), args.repeats)
+    t_plots, pngs = timed(lambda: write_plots(doc, folder), args.repeats)
     t_base, base = timed(lambda: baseline_html(doc), max(1, args.repeats // 2))
     size = page.stat().st_size / 1e6
     total = t_html + t_plots
@@ -129,7 +129,7 @@ def main() -> None:
         f"{args.repeats} runs per figure (median)"
     )
     print(f"  playback HTML      {1e3 * t_html:8.1f} ms   {size:.1f} MB")
-    print(f"  plots (3 PNG)      {1e3 * t_plots:8.1f} ms")
+    print(f"  plots ({len(pngs)} PNG)      {1e3 * t_plots:8.1f} ms")
     print(
         f"  baseline HTML      {1e3 * t_base:8.1f} ms   {len(base) / 1e6:.1f} MB "
         "(meshcat server + frame-by-frame display)"
