@@ -16,8 +16,9 @@ The joint path is the one TOPP-RA times (the spline through the knots,
   and falls back to it over :data:`RAMP` of each piece (:func:`optgesture.timing.minjerk.
   plateau`), and is the same on every piece: one tempo. The hands hold still for
   :data:`HOLD` at each corner stop. A stroke that turns back in joint space (a hammer's
-  swing, :func:`optgesture.timing.phases.reversals`) also stops at its turns, without a hold
-  (a use gesture's strikes, timed in one piece, took 78 s to round their turns).
+  swing, :func:`optgesture.timing.phases.reversals`) also stops at its turns, without a hold,
+  where that takes at most :data:`TURN_GAIN` of the time in one piece (a use gesture's
+  strikes, timed in one piece, took 78 s to round their turns; stopping there, 6.4 s).
 - the **preparation** and the **retraction** run minimum-jerk (Flash and Hogan, 1985) along
   the joint path's arc length, each joint measured in its velocity limit: a bell of speed.
   (Minimum jerk along the hands' arc length instead took the PR2's ball 3.6 s for its
@@ -64,6 +65,10 @@ SOFT_MAX = 8.0
 #: Gaussian smoothing of the log curvature (a cubic spline's has kinks at the knots), its
 #: sigma a share of a knot interval [-].
 SMOOTHING = 0.3
+#: A stroke that turns back stops at its turns when that takes at most this share of the
+#: time in one piece (each piece is a spline of its own, off the path the collision avoidance
+#: saw: Talos's points baseline, split at its turns, met fingertip with fingertip) [-].
+TURN_GAIN = 0.5
 #: Relative margin on the shortest duration, so the output's samples keep the limits [-].
 MARGIN = 1e-4
 #: Relative tolerance on a requested duration below the shortest [-].
@@ -212,20 +217,31 @@ def human_timing(
     n_hands = hands(X[:1]).shape[1]
     draw = np.ones((len(X), n_hands), bool) if drawing is None else np.asarray(drawing, bool)
     held = sorted({int(k) for k in stops if first < k < last})
-    cuts = sorted({first, last, *held, *reversals(X, first, last)})
     size = _extent(hands, X[first : last + 1])
-    strokes = [
-        _path(X[i : j + 1], interpolation, hands, draw[i : j + 1], size, RAMP, v)
-        for i, j in zip(cuts[:-1], cuts[1:], strict=True)
-    ]
+
+    def stroke(cuts: list[int]) -> tuple[list, np.ndarray, float]:
+        """The pieces between ``cuts``, their clocks' lengths, and the slowest one's pace."""
+        pieces = [
+            _path(X[i : j + 1], interpolation, hands, draw[i : j + 1], size, RAMP, v)
+            for i, j in zip(cuts[:-1], cuts[1:], strict=True)
+        ]
+        lengths = np.array([0.0 if p is None else p.length for p, _ in pieces])
+        pace = max(
+            (p.shortest(v, a) / p.length for p, _ in pieces if p is not None and p.length > 0),
+            default=0.0,
+        )
+        return pieces, lengths, pace
+
+    # one tempo: each piece's duration in proportion to its clock, the slowest piece's pace
+    cuts = [first, *held, last]
+    strokes, lengths, pace = stroke(cuts)
+    turns = sorted({first, last, *held, *reversals(X, first, last)})
+    if len(turns) > len(cuts):  # stopping at the turns too: only if it saves most of the time
+        split = stroke(turns)
+        if split[2] * split[1].sum() < TURN_GAIN * pace * lengths.sum():
+            cuts, (strokes, lengths, pace) = turns, split
     phases = [_path(X[: first + 1], "cubic", hands, None, size, None, v)]
     phases.append(_path(X[last:], "cubic", hands, None, size, None, v))
-    # one tempo: each piece's duration in proportion to its clock, the slowest piece's pace
-    lengths = np.array([0.0 if p is None else p.length for p, _ in strokes])
-    pace = max(
-        (p.shortest(v, a) / p.length for p, _ in strokes if p is not None and p.length > 0.0),
-        default=0.0,
-    )
     holds = HOLD * len(held)
     moving = pace * float(lengths.sum())
     shortest = moving + holds
