@@ -70,9 +70,5 @@ def legibility_metrics(
             out[f"visible_{name}_viewer_{i}"] = float(seen[i, e])
     if obj is not None and candidates is not None:
         drawn = None if drawing is None else drawn_mask(t[inside][fid], *drawing)
-        out.update(
-            reading_metrics(
-                audience, hands, obj.mesh, obj.T_base_object, candidates, drawn
-            )
-        )
+        out.update(reading_metrics(audience, hands, obj.mesh, obj.T_base_object, candidates, drawn))
     return out

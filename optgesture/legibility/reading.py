@@ -204,10 +204,7 @@ def reading_metrics(
         paths = [hands[:, e] for e in range(hands.shape[1])]
     else:
         paths = [p for e in range(hands.shape[1]) for p in drawn_pieces(hands[:, e], drawn[:, e])]
-    per = [
-        viewer_reading(v, paths, obj_mesh, T_base_object, candidates)
-        for v in audience.viewers
-    ]
+    per = [viewer_reading(v, paths, obj_mesh, T_base_object, candidates) for v in audience.viewers]
     out: dict[str, float | int | str] = {}
     figures = {
         "boundary_precision": ([r.boundary.precision for r in per], "min"),
