@@ -340,15 +340,15 @@ def test_talos_fingers_that_touch_fail_verification(own_cache, tmp_path):
 def test_talos_gesture_keeps_its_fingers_apart(own_cache, tmp_path):
     """With the gripper pairs in the optimizer (no pair skipped for the samples), the README's
     gesture verifies after degrading: at 32 points the grippers still meet (the collision
-    re-solves are infeasible) and a shoulder needs 102% of its effort limit, so the ball comes
-    closer; with fewer points the grippers keep apart."""
+    re-solves are infeasible); with fewer points the grippers keep apart. (Timed by TOPP-RA at
+    the hardware limits, a shoulder also needed 102% of its effort limit, so the ball came
+    closer first; the human profile's gentler accelerations keep it within.)"""
     spec, config = _talos_ball(tmp_path)
     res = optgesture.solve(spec)
     assert res.verified, res.report.summary()
     first = res.degradation[0]
-    assert first["step"] == "closer" and first["failure"] == "effort", first
     assert "gripper_left" in first["why"] and "gripper_right" in first["why"]
-    assert any(step["step"] == "fewer_points" for step in res.degradation[1:])
+    assert any(step["step"] == "fewer_points" for step in res.degradation)
     again = check_trajectory(res.robot, res.timed.times, res.timed.positions, level="mesh")
     assert again.passed and again.minima["arm-arm"].distance > 0
 
