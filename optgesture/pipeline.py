@@ -7,6 +7,7 @@ spec's content are re-raised as :class:`SpecError` naming the file and the YAML 
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -48,6 +49,7 @@ from optgesture.stopwatch import recording, stage
 from optgesture.timing import TimedPath
 from optgesture.timing.checks import stroke_interval, timing_checks
 from optgesture.timing.comfort import comfort_metrics, comfort_of
+from optgesture.timing.fit import FitStep, measured, next_fit
 from optgesture.timing.motion import motion_metrics
 from optgesture.timing.phases import Schedule, schedule
 from optgesture.timing.smoothness import trajectory_jerk
@@ -88,6 +90,9 @@ class Result:
             failure, why, key, from, to. ``loaded`` is the spec as finally solved;
             ``path.stats`` counts the final solve, and ``discarded_iterations`` and
             ``discarded_solve_time`` [s] the Ipopt work of the attempts degradation replaced.
+        fit: the fitting steps taken over the stroke budget, in order, before any
+            degradation (:mod:`optgesture.timing.fit`): lever, key, before, after, the
+            stroke's duration before and after [s], the budget [s], why.
         stage_times: wall time per stage [s] (:mod:`optgesture.stopwatch`), over every
             attempt, degraded ones included.
 
@@ -104,6 +109,7 @@ class Result:
     audience: Audience | None = None
     schedule: Schedule | None = None
     degradation: list[dict] = field(default_factory=list)
+    fit: tuple[FitStep, ...] = ()
     stage_times: dict[str, float] = field(default_factory=dict)
 
     @property
@@ -164,7 +170,8 @@ def _solve(spec: LoadedSpec | str | Path | Mapping[str, Any], initial: np.ndarra
                 f"spec must be a LoadedSpec, a spec file's path or a mapping, not "
                 f"{type(spec).__name__}"
             )
-    original, steps = loaded, []
+    original, steps, fits = loaded, [], []
+    fitting = False  # whether the last change was a fitting step (its stroke to measure)
     discarded = {"iterations": 0, "solve_time": 0.0}  # the Ipopt work of degraded attempts
     last: tuple[Result, dict] | Exception | None = None  # the attempt before this one
     while True:
@@ -181,28 +188,44 @@ def _solve(spec: LoadedSpec | str | Path | Mapping[str, Any], initial: np.ndarra
                     raise
                 raise final from exc
         except SpecError as exc:
-            if not steps:
+            if not (fitting and fits) and not steps:
                 raise
-            # a degraded spec its technique cannot draw (a smaller contour than the hands'
-            # separation allows): degrading ends with the attempt before it
-            log.info("degradation stops: %s cannot be drawn: %s", steps[-1]["key"], exc)
-            steps.pop()
+            # a degraded (or fitted) spec its technique cannot draw (a smaller contour than the
+            # hands' separation allows): degrading ends with the attempt before it
+            key = fits[-1].key if fitting else steps[-1]["key"]
+            log.info("degradation stops: %s cannot be drawn: %s", key, exc)
+            (fits if fitting else steps).pop()
             if isinstance(last, Exception):
                 raise with_steps(last, steps) from last
             assert last is not None
             result, discarded = last
             break
         else:
+            if fitting:
+                fits[-1] = measured(fits[-1], result.schedule)
             failed = [c.name for c in result.report.failures]
             if result.verified or "keyword_sync" in failed:
                 break
-            step = _degrade(loaded, original, classify(failed), result.report.summary())
+            kind = classify(failed)
+            fit = None
+            if kind == "budget" and not steps and result.schedule is not None:
+                fit = next_fit(
+                    loaded,
+                    original,
+                    result.schedule,
+                    result.report.metrics,
+                    result.robot.config.comfort,
+                    result.robot.config.gesture_space.size,
+                    len(fits),
+                )
+            step = fit or _degrade(loaded, original, kind, result.report.summary())
             if step is None:
                 break
             last = (result, dict(discarded))
             _count(discarded, result.path.stats)
-        loaded = step[0]
-        steps.append(step[1])
+        loaded, fitting = step[0], isinstance(step[1], FitStep)
+        (fits if fitting else steps).append(step[1])
+    result = dataclasses.replace(result, fit=tuple(fits))
     result.degradation.extend(steps)
     result.path.stats["discarded_iterations"] = discarded["iterations"]
     result.path.stats["discarded_solve_time"] = discarded["solve_time"]

@@ -194,6 +194,13 @@ def _print_result(result) -> None:  # noqa: ANN001 - Result, imported lazily
         table.add_row("legibility", f"fidelity {m['fidelity']:.4f}; in sight: {seen}")
     for i in range(len(result.audience.viewers) if "boundary_f" in m else 0):
         table.add_row(f"viewer {i}", _reading_line(m, f"_viewer_{i}"))
+    from optgesture.timing.fit import summary
+
+    for fit in getattr(result, "fit", ()):
+        table.add_row("[yellow]fitted[/]", escape(f"{fit.lever}: {fit.why}"))
+    line = summary(tuple(getattr(result, "fit", ())), plan)
+    if line is not None:
+        table.add_row("fit", escape(line))
     for step in getattr(result, "degradation", []):
         table.add_row(
             "[yellow]degraded[/]",

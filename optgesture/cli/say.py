@@ -65,7 +65,7 @@ def say(
 
     Writes OUTPUT/trajectory.json and OUTPUT/choices.json (every choice and why).
     """
-    from optgesture.io.trajectory import write_trajectory
+    from optgesture.io.trajectory import fit_block, write_trajectory
     from optgesture.pipeline import solve as solve_spec
     from optgesture.robot.model import load_robot
     from optgesture.salience import Context
@@ -119,6 +119,7 @@ def say(
         raise _bad_input(exc) from None
     _print_result(result)
     report["verified"] = result.verified
+    report["fit"] = fit_block(result)
     report["degradation"] = list(result.degradation)
     write_atomic(folder / "choices.json", json.dumps(report, indent=1) + "\n")
     name = "trajectory.json" if result.verified else "trajectory.unverified.json"

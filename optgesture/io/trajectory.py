@@ -32,8 +32,13 @@ Format ``optgesture.trajectory`` version 2, one JSON object:
   [s], ``keyword``, ``keyword_index``, ``estimated``, ``words``: word, start, end [s] in
   trajectory time);
 - ``audience``: combine, viewers (position [m], weight), view_direction
+- ``fit``: ``summary`` (one line: whether the stroke fits its budget and what fitting changed,
+  or null without a budget) and ``steps``: the fitting steps taken over the stroke budget
+  before any degradation (:mod:`optgesture.timing.fit`: lever, key, before, after, bound,
+  stroke_before, stroke_after, budget, why); files written before it have none (read back
+  by :func:`optgesture.timing.fit.steps_from`)
 - ``degradation``: the steps taken when the shape could not be traced as given (step,
-  failure, why, key, from, to); ``spec`` is then the degraded spec
+  failure, why, key, from, to); ``spec`` is then the degraded spec (and fitted)
 - ``verification``: ``passed``, ``checks`` (name, passed, value, limit, detail), ``targets``
   (per goal errors), ``metrics``, ``content_hash`` (``sha256:...`` over the samples, the
   robot and the hands: :mod:`optgesture.io.integrity`; export re-checks it)
@@ -180,6 +185,7 @@ def to_dict(result: Result, path: str | Path | None = None) -> dict[str, Any]:
             **_schedule(result),
         },
         "audience": _audience(result),
+        "fit": fit_block(result),
         "degradation": list(getattr(result, "degradation", [])),
         "verification": {
             "passed": result.report.passed,
@@ -214,6 +220,17 @@ def _schedule(result: Result) -> dict[str, Any]:
             "words": plan.words(),
         }
     return out
+
+
+def fit_block(result: Result) -> dict[str, Any]:
+    """The fitting block: its one-line summary and its steps."""
+    from optgesture.timing.fit import summary
+
+    steps = tuple(getattr(result, "fit", ()))
+    return {
+        "summary": summary(steps, getattr(result, "schedule", None)),
+        "steps": [st.to_dict() for st in steps],
+    }
 
 
 def _audience(result: Result) -> dict[str, Any]:

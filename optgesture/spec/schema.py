@@ -333,6 +333,25 @@ class ComfortSpec(_Strict):
     acceleration: Fraction | None = None
 
 
+class FitSpec(_Strict):
+    """Fitting a stroke over its budget before degradation (``optgesture.timing.fit``).
+
+    Attributes:
+        enabled: make the stroke faster, then smaller, before degrading; off: degrade at once.
+        max_comfort: ``faster`` raises ``timing.comfort`` up to this share of the hardware
+            limits, (0, 1].
+        min_size: ``smaller`` scales ``object.size`` down to this share of the original,
+            (0, 1].
+        attempts: re-solves the rule may take in all, [1, 8].
+
+    """
+
+    enabled: bool = True
+    max_comfort: Fraction = 0.8
+    min_size: Fraction = 0.7
+    attempts: Annotated[int, Field(ge=1, le=8), _NO_BOOL] = 4
+
+
 class TimingSpec(_Strict):
     """Retiming of the joint path, its phases, and their timing from speech.
 
@@ -359,6 +378,8 @@ class TimingSpec(_Strict):
             hardware limits, TOPP-RA: :mod:`optgesture.timing.retime`).
         comfort: the share of the hardware limits the ``human`` profile keeps within
             (default: the robot config's ``comfort``).
+        fit: over its budget, the stroke is made faster (``comfort``), then smaller, before
+            degradation drops points.
 
     """
 
@@ -373,6 +394,7 @@ class TimingSpec(_Strict):
     rate: Annotated[float, Field(ge=100.0, le=2000.0), _NO_BOOL] = 200.0
     profile: Literal["human", "optimal"] = "human"
     comfort: ComfortSpec = ComfortSpec()
+    fit: FitSpec = FitSpec()
 
 
 class VerifySpec(_Strict):
