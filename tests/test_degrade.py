@@ -35,8 +35,13 @@ def _within_limits(result):
 def test_over_budget_traces_fewer_points():
     """'This is a ball, round and smooth.' leaves 2.1 s from 'ball' to the end: 32 points take
     5.5 s, 16 take 3.2 s, 8 fit."""
-    # the budget steps on TOPP-RA's timings (the human profile's 8-point stroke takes 3.5 s)
-    timing = {"utterance": "This is a ball, round and smooth.", "keyword": "ball"}
+    # the budget steps on TOPP-RA's timings (the human profile's 8-point stroke takes 3.5 s),
+    # degradation alone (no fitting first: optgesture.timing.fit)
+    timing = {
+        "utterance": "This is a ball, round and smooth.",
+        "keyword": "ball",
+        "fit": {"enabled": False},
+    }
     r = _solve(_ball(timing=timing | {"profile": "optimal"}))
     assert r.verified, r.report.summary()
     assert [(s["step"], s["failure"], s["from"], s["to"]) for s in r.degradation] == [
@@ -52,7 +57,7 @@ def test_over_budget_traces_fewer_points():
     spent = 0
     for n in (32, 16):
         alone = _ball(
-            timing={"utterance": "This is a ball, round and smooth.", "keyword": "ball"},
+            timing=timing,
             sampling={"mode": "surface", "n": n, "seed": 0},
             degradation={"enabled": False},
         )
