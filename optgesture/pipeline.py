@@ -172,6 +172,7 @@ def _solve(spec: LoadedSpec | str | Path | Mapping[str, Any], initial: np.ndarra
             )
     original, steps, fits = loaded, [], []
     fitting = False  # whether the last change was a fitting step (its stroke to measure)
+    before = loaded  # the spec before the last change (a fitting step without gain is undone)
     discarded = {"iterations": 0, "solve_time": 0.0}  # the Ipopt work of degraded attempts
     last: tuple[Result, dict] | Exception | None = None  # the attempt before this one
     while True:
@@ -203,6 +204,11 @@ def _solve(spec: LoadedSpec | str | Path | Mapping[str, Any], initial: np.ndarra
         else:
             if fitting:
                 fits[-1] = measured(fits[-1], result.schedule)
+                if not fits[-1].kept and isinstance(last, tuple):
+                    # undone: go on from the attempt before it, counting this one's work
+                    undone = result.path.stats
+                    (result, discarded), loaded = last, before
+                    _count(discarded, undone)
             failed = [c.name for c in result.report.failures]
             if result.verified or "keyword_sync" in failed:
                 break
@@ -217,13 +223,14 @@ def _solve(spec: LoadedSpec | str | Path | Mapping[str, Any], initial: np.ndarra
                     result.robot.config.comfort,
                     result.robot.config.gesture_space.size,
                     len(fits),
+                    frozenset(f.lever for f in fits if not f.kept),
                 )
             step = fit or _degrade(loaded, original, kind, result.report.summary())
             if step is None:
                 break
             last = (result, dict(discarded))
             _count(discarded, result.path.stats)
-        loaded, fitting = step[0], isinstance(step[1], FitStep)
+        before, loaded, fitting = loaded, step[0], isinstance(step[1], FitStep)
         (fits if fitting else steps).append(step[1])
     result = dataclasses.replace(result, fit=tuple(fits))
     result.degradation.extend(steps)

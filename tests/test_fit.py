@@ -10,7 +10,15 @@ from optgesture.io.trajectory import read_trajectory, to_dict, write_trajectory
 from optgesture.robot.model import load_robot
 from optgesture.say import choose, gesture_spec
 from optgesture.spec import spec_from_dict
-from optgesture.timing.fit import MARGIN, FitStep, next_fit, steps_from, summary
+from optgesture.timing.fit import (
+    EFFECTIVE,
+    MARGIN,
+    FitStep,
+    measured,
+    next_fit,
+    steps_from,
+    summary,
+)
 from optgesture.timing.phases import Schedule
 from tests.test_cli import assert_bad_input, invoke, plain_consoles  # noqa: F401 (a fixture)
 from tests.utils import DATA, check_spec, is_one_line, write_yaml
@@ -76,6 +84,8 @@ def test_a_stroke_a_little_over_its_budget_is_timed_faster(say_ball, unfitted, t
         (raised, raised),
     )
     assert step.bound == "acceleration" and "capped" not in step.why and raised < 0.8
+    assert step.predicted == pytest.approx(step.stroke_before * (0.5 / raised) ** 0.5)
+    assert step.kept
     assert step.stroke_before == pytest.approx(first, abs=1e-3) and step.budget == budget
     assert step.stroke_after == pytest.approx(_stroke(r)) and _stroke(r) <= budget
     # timed within the raised comfort: its peak acceleration is at 80% of the hardware's
@@ -94,18 +104,46 @@ def test_a_budget_only_degradation_meets_fits_first_then_degrades(say_ball, unfi
     _, first = unfitted
     data = copy.deepcopy(say_ball)
     data["degradation"] = {"steps": ["fewer_points"], "min_points": 12}
-    r = _solve(data, tmp_path, stroke_budget=round(0.4 * first, 3), fit={"attempts": 1})
-    assert [s.lever for s in r.fit] == ["faster"]
+    r = _solve(data, tmp_path, stroke_budget=round(0.4 * first, 3))
+    assert [s.lever for s in r.fit] == ["faster", "smaller"]  # each once: capped, floored
     assert [s["step"] for s in r.degradation] == ["fewer_points"]
-    # the degradation step starts from the fitted attempt: its stroke, its comfort
-    fitted = r.fit[0].stroke_after
-    assert f"stroke {fitted:.3f} s exceeds" in r.degradation[0]["why"]
+    assert r.fit[0].kept and r.fit[0].stroke_after < first
+    for s in r.fit:  # kept when it gained at least a quarter of what its bound predicted
+        gain = s.stroke_before - s.stroke_after
+        assert s.kept == (gain >= EFFECTIVE * (s.stroke_before - s.predicted))
+    kept = [s for s in r.fit if s.kept]
+    # the degradation step starts from the last kept attempt: its stroke, comfort and size
+    assert f"stroke {kept[-1].stroke_after:.3f} s exceeds" in r.degradation[0]["why"]
+    size = next((s.after for s in reversed(kept) if s.lever == "smaller"), 0.28)
+    assert r.loaded.spec.object.size == size
     assert r.loaded.spec.timing.comfort.acceleration == 0.8 and r.loaded.spec.sampling.n == 12
     assert not r.verified  # nothing is left to give up
     assert summary(r.fit, r.schedule).startswith("fell short: ")
     doc = to_dict(r)
-    assert [s["lever"] for s in doc["fit"]["steps"]] == ["faster"]
+    assert [s["lever"] for s in doc["fit"]["steps"]] == ["faster", "smaller"]
     assert doc["degradation"] == r.degradation
+
+
+def test_a_step_that_gains_little_is_undone():
+    step = FitStep("smaller", "object.size", 0.28, 0.196, "acceleration", 4.38, 3.66, None, 3.5, "")
+    assert not measured(step, _plan(4.33, 3.5)).kept  # 0.05 of 0.72 s predicted
+    assert measured(step, _plan(4.1, 3.5)).kept  # 0.28 s: over a quarter
+    undone = measured(step, _plan(4.33, 3.5))
+    faster = FitStep(
+        "faster",
+        "timing.comfort",
+        (0.5, 0.5),
+        (0.8, 0.8),
+        "acceleration",
+        5.54,
+        4.38,
+        4.38,
+        3.5,
+        "",
+    )
+    line = summary((faster, undone), _plan(2.66, 3.5))
+    assert "timing.comfort 0.5 -> 0.8; object.size undone (4.33 s, 3.66 s predicted)" in line
+    assert line.startswith("fell short: 5.54 -> 4.38 s of 3.50 s in 2 steps")
 
 
 def _plan(stroke: float, budget: float | None) -> Schedule:
@@ -125,8 +163,8 @@ VELOCITY = {"stroke_velocity_ratio": 0.5, "stroke_acceleration_ratio": 0.3}
 PR2 = load_robot("pr2").config
 
 
-def _next(loaded, plan, metrics, taken=0, original=None):
-    return next_fit(loaded, original or loaded, plan, metrics, PR2.comfort, 0.3, taken)
+def _next(loaded, plan, metrics, taken=0, original=None, skip=frozenset()):
+    return next_fit(loaded, original or loaded, plan, metrics, PR2.comfort, 0.3, taken, skip)
 
 
 def test_the_rule_predicts_by_the_bound(say_ball):
@@ -159,6 +197,9 @@ def test_no_lever_without_an_overrun_or_past_the_attempts(say_ball):
     assert _next(loaded, _plan(3.0, 3.5), ACCEL) is None
     assert _next(loaded, _plan(6.0, None), ACCEL) is None
     assert _next(loaded, _plan(6.0, 3.5), ACCEL, taken=4) is None
+    spec, step = _next(loaded, _plan(6.0, 3.5), ACCEL)
+    assert step.lever == "faster"
+    assert _next(loaded, _plan(6.0, 3.5), ACCEL, skip=frozenset({"faster"}))[1].lever == "smaller"
     assert _next(_loaded(say_ball, fit={"enabled": False}), _plan(6.0, 3.5), ACCEL) is None
     assert _next(_loaded(say_ball, duration=6.0), _plan(6.0, 3.5), ACCEL) is None
 
@@ -169,7 +210,7 @@ def test_a_fits_at_once_summary_and_old_files():
     assert steps_from({}, "old.json") == ()  # files written before fitting
     old = read_trajectory(next((DATA / "trajectories").glob("*.json")))
     assert steps_from(old, "old.json") == ()
-    step = FitStep("smaller", "object.size", 0.28, 0.2, "velocity", 4.0, 3.4, 3.5, "why")
+    step = FitStep("smaller", "object.size", 0.28, 0.2, "velocity", 4.0, 2.9, 3.4, 3.5, "why")
     assert steps_from({"fit": {"steps": [step.to_dict()]}}, "f.json") == (step,)
     with pytest.raises(optgesture.errors.TrajectoryFormatError, match="f.json: fit.steps"):
         steps_from({"fit": {"steps": [{"lever": "faster"}]}}, "f.json")

@@ -43,6 +43,8 @@ log = logging.getLogger(__name__)
 MARGIN = 0.95
 #: A lever whose change is smaller than this (relative) has no room left.
 MIN_CHANGE = 1e-3
+#: A step is kept when its re-solve gains at least this share of the predicted gain [-].
+EFFECTIVE = 0.25
 
 Lever = Literal["faster", "smaller"]
 Bound = Literal["acceleration", "velocity"]
@@ -60,9 +62,13 @@ class FitStep:
         bound: the prediction used: ``acceleration`` (duration ~ x^(-1/2)) or ``velocity``
             (~ x^(-1)).
         stroke_before: the stroke's duration that failed [s].
+        predicted: the stroke's duration the bound predicts after the step [s].
         stroke_after: the re-solved stroke's duration [s] (None until it is measured).
         budget: the stroke budget [s].
         why: one line for people.
+        kept: False when the re-solve gained less than :data:`EFFECTIVE` of the predicted
+            gain: the step is undone (a smaller object that is not faster is only smaller)
+            and its lever not tried again.
 
     """
 
@@ -72,9 +78,11 @@ class FitStep:
     after: float | tuple[float, float]
     bound: Bound
     stroke_before: float
+    predicted: float
     stroke_after: float | None
     budget: float
     why: str
+    kept: bool = True
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready (tuples as lists)."""
@@ -118,6 +126,7 @@ def next_fit(
     robot_comfort: ComfortConfig,
     gesture_size: float,
     taken: int,
+    skip: frozenset[str] = frozenset(),
 ) -> tuple[LoadedSpec, FitStep] | None:
     """The spec of the next fitting re-solve and its record; None when no lever is left.
 
@@ -129,6 +138,7 @@ def next_fit(
         robot_comfort: the robot config's ``comfort`` (when ``timing.comfort`` is unset).
         gesture_size: the robot's default object size [m] (when ``object.size`` is unset).
         taken: fitting steps taken so far.
+        skip: levers not to try (undone before: :attr:`FitStep.kept`).
 
     """
     s = loaded.spec
@@ -147,11 +157,11 @@ def next_fit(
     head = f"stroke {stroke:.2f} s over its {budget:.2f} s budget ({_budget_source(s.timing)})"
     law = f"({stroke:.2f}/{MARGIN * budget:.2f})" + ("^2" if bound == "acceleration" else "")
     facts = (bound, stroke, budget)
-    if s.timing.profile == "human":
+    if s.timing.profile == "human" and "faster" not in skip:
         step = _faster(loaded, comfort, k, f.max_comfort, f"{head}: comfort", law, facts)
         if step is not None:
             return step
-    if s.object.keyframes is None:
+    if s.object.keyframes is None and "smaller" not in skip:
         first = original.spec.object.size or gesture_size
         size = s.object.size or gesture_size
         return _smaller(loaded, size, k, first, f.min_size, f"{head}: size", law, facts)
@@ -177,7 +187,12 @@ def _faster(
         update={"comfort": ComfortSpec(velocity=new[0], acceleration=new[1])}
     )
     bound, stroke, budget = facts
-    step = FitStep("faster", "timing.comfort", comfort, new, bound, stroke, None, budget, why)
+    i = 1 if bound == "acceleration" else 0
+    gain = comfort[i] / new[i]
+    predicted = stroke * (gain**0.5 if bound == "acceleration" else gain)
+    step = FitStep(
+        "faster", "timing.comfort", comfort, new, bound, stroke, predicted, None, budget, why
+    )
     return _apply(loaded, "timing", timing, step)
 
 
@@ -200,7 +215,8 @@ def _smaller(
     why = f"{head} {size:.4g} -> {new:.4g} m ({facts[0]}-bound: /{law}{floored})"
     obj = loaded.spec.object.model_copy(update={"size": new})
     bound, stroke, budget = facts
-    step = FitStep("smaller", "object.size", size, new, bound, stroke, None, budget, why)
+    predicted = stroke * ((new / size) ** 0.5 if bound == "acceleration" else new / size)
+    step = FitStep("smaller", "object.size", size, new, bound, stroke, predicted, None, budget, why)
     return _apply(loaded, "object", obj, step)
 
 
@@ -214,10 +230,20 @@ def _apply(
 
 
 def measured(step: FitStep, plan: Schedule | None) -> FitStep:
-    """The step with the re-solved stroke's duration [s] filled in."""
+    """The step with the re-solved stroke's duration [s] filled in, and whether it is kept."""
     if plan is None:
         return step
-    return dataclasses.replace(step, stroke_after=plan.stroke[1] - plan.stroke[0])
+    after = plan.stroke[1] - plan.stroke[0]
+    kept = step.stroke_before - after >= EFFECTIVE * (step.stroke_before - step.predicted)
+    if not kept:
+        log.info(
+            "fitting: %s undone: the stroke %.3f -> %.3f s, %.3f s predicted",
+            step.key,
+            step.stroke_before,
+            after,
+            step.predicted,
+        )
+    return dataclasses.replace(step, stroke_after=after, kept=kept)
 
 
 def summary(steps: tuple[FitStep, ...], plan: Schedule | None) -> str | None:
@@ -237,10 +263,17 @@ def summary(steps: tuple[FitStep, ...], plan: Schedule | None) -> str | None:
     first: dict[str, Any] = {}
     last: dict[str, Any] = {}
     for st in steps:
-        first.setdefault(st.key, st.before)
-        last[st.key] = st.after
+        if st.kept:
+            first.setdefault(st.key, st.before)
+            last[st.key] = st.after
     changes = ", ".join(f"{k} {_value(first[k])} -> {_value(last[k])}" for k in first)
-    after = steps[-1].stroke_after
+    changes += "".join(
+        f"; {st.key} undone ({st.stroke_after:.2f} s, {st.predicted:.2f} s predicted)"
+        for st in steps
+        if not st.kept and st.stroke_after is not None
+    )
+    kept = [st for st in steps if st.kept]
+    after = kept[-1].stroke_after if kept else steps[0].stroke_before
     n = f"{len(steps)} step{'s' * (len(steps) > 1)}"
     was = f"{steps[0].stroke_before:.2f}"
     if after is not None and after <= plan.budget + 1e-6:
