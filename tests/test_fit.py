@@ -6,6 +6,7 @@ import re
 import pytest
 
 import optgesture
+from optgesture import cli
 from optgesture.io.trajectory import read_trajectory, to_dict, write_trajectory
 from optgesture.robot.model import load_robot
 from optgesture.say import choose, gesture_spec
@@ -67,7 +68,7 @@ def test_disabled_fitting_degrades_at_once(unfitted):
     assert to_dict(r)["fit"]["steps"] == []
 
 
-def test_a_stroke_a_little_over_its_budget_is_timed_faster(say_ball, unfitted, tmp_path):
+def test_a_stroke_a_little_over_its_budget_is_timed_faster(say_ball, unfitted, tmp_path, capsys):
     """85% of the stroke's time: comfort 0.5 x (1 / (0.85 x 0.95))^2 = 0.77 (acceleration-bound)."""
     _, first = unfitted
     budget = round(0.85 * first, 3)
@@ -98,6 +99,9 @@ def test_a_stroke_a_little_over_its_budget_is_timed_faster(say_ball, unfitted, t
     doc = read_trajectory(path)
     assert steps_from(doc, str(path)) == r.fit
     assert doc["fit"]["summary"] == summary(r.fit, r.schedule)
+    cli._print_result(r)  # the CLI's summary: a row per step and the one-line fit
+    rows = capsys.readouterr().out
+    assert re.search(r"fitted\s+│ faster: stroke", rows) and re.search(r"fit\s+│ fitted: ", rows)
 
 
 def test_a_budget_only_degradation_meets_fits_first_then_degrades(say_ball, unfitted, tmp_path):

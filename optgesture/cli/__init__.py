@@ -197,7 +197,8 @@ def _print_result(result) -> None:  # noqa: ANN001 - Result, imported lazily
     from optgesture.timing.fit import summary
 
     for fit in getattr(result, "fit", ()):
-        table.add_row("[yellow]fitted[/]", escape(f"{fit.lever}: {fit.why}"))
+        label, note = ("[yellow]fitted[/]", "") if fit.kept else ("undone", "; it gained little")
+        table.add_row(label, escape(f"{fit.lever}: {fit.why}{note}"))
     line = summary(tuple(getattr(result, "fit", ())), plan)
     if line is not None:
         table.add_row("fit", escape(line))
