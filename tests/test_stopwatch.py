@@ -83,7 +83,9 @@ def test_a_solve_records_every_stage_and_they_add_up_to_its_wall_time():
 def test_degraded_attempts_count_too():
     data = _ball(timing={"utterance": "This is a ball, round and smooth.", "keyword": "ball"})
     r = optgesture.solve(spec_from_dict(data, source="ball.yaml", base_dir=PROBLEMS))
-    assert len(r.degradation) == 2  # three solves, as test_degrade says
+    # over its 3.5 s budget: re-solved faster (fitting), then with fewer points (degrading)
+    assert r.fit and r.degradation
+    assert r.path.stats["discarded_solve_time"] > 0.0
     assert (
         r.stage_times["optimize"]
         >= r.path.stats["discarded_solve_time"] + (r.path.stats["total_solve_time"])
