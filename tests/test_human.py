@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from optgesture.errors import DurationError, OptGestureError
-from optgesture.timing import human
+from optgesture.timing import gain, human
 from optgesture.timing.human import HOLD, RAMP, human_timing
 
 L = 0.5  # [m] both links
@@ -128,9 +128,58 @@ def test_the_hands_hold_at_a_corner_stop():
     hold = timed.evaluate(np.linspace(t0, t0 + HOLD, 50), 0)
     np.testing.assert_allclose(hold, np.tile(X[corner], (50, 1)), atol=1e-12)
     np.testing.assert_allclose(timed.evaluate(np.linspace(t0, t0 + HOLD, 50), 1), 0.0, atol=1e-12)
+    # each side at its own limits (the varying gain): each reaches one on dense samples
+    for lo, hi in ((0.0, t0), (t0 + HOLD, timed.duration)):
+        t = np.linspace(lo, hi, 10001)
+        share = max(
+            np.max(np.abs(timed.evaluate(t, 1)) / V), np.max(np.abs(timed.evaluate(t, 2)) / A)
+        )
+        assert 0.999 <= share <= 1.0 + 1e-6
+
+
+def test_one_tempo_times_equal_sides_alike(monkeypatch):
+    monkeypatch.setattr(human, "GAIN", False)
+    side = np.linspace(0.0, 0.2, 6)
+    pts = np.concatenate(
+        [np.stack([0.5 + side, 0.1 + 0 * side], 1), np.stack([0.7 + 0 * side, 0.1 + side], 1)[1:]]
+    )
+    X = ik(pts)
+    timed, _ = human_timing(X, 0, len(X) - 1, (5,), V, A, hands, rate=1000.0)
+    t0 = timed.knot_times[5]
     # one tempo: both sides (the same length) take the same time
-    first, second = t0, timed.duration - (t0 + HOLD)
-    assert first == pytest.approx(second, rel=1e-3)
+    assert t0 == pytest.approx(timed.duration - (t0 + HOLD), rel=1e-3)
+
+
+def tight_knots() -> np.ndarray:
+    """A shallow arc whose middle passes 0.1 m from the shoulder, where it swings fast [rad]."""
+    x = np.linspace(-0.5, 0.5, 21)
+    return ik(np.stack([x, 0.1 + 0.3 * x**2], axis=1))
+
+
+def test_a_varying_gain_is_faster_than_one_tempo_at_a_tight_spot(monkeypatch):
+    X = tight_knots()
+    monkeypatch.setattr(human, "GAIN", False)
+    tempo = stroke(X)[0].duration
+    monkeypatch.undo()
+    timed, _ = stroke(X)
+    # the shoulder's swing by the base no longer sets the pace of the whole arc (6.21 s -> 4.86)
+    assert timed.duration < 0.85 * tempo
+    t = np.linspace(0.0, timed.duration, 20001)
+    v, a = timed.evaluate(t, 1), timed.evaluate(t, 2)
+    share = max(np.max(np.abs(v) / V), np.max(np.abs(a) / A))
+    assert 0.999 <= share <= 1.0 + 1e-6
+    # continuous accelerations (a smooth gain, no bang-bang): steps of 20 kHz < 1% of the peak
+    assert np.max(np.abs(np.diff(a, axis=0))) < 0.01 * np.max(np.abs(a))
+    np.testing.assert_allclose(timed.evaluate(timed.knot_times), X, atol=1e-9)
+
+
+def test_the_gain_stays_one_tempo_where_varying_it_would_roughen_the_speed(monkeypatch):
+    X = tight_knots()
+    monkeypatch.setattr(human, "GAIN", False)
+    tempo = stroke(X)[0].duration
+    monkeypatch.undo()
+    monkeypatch.setattr(gain, "MIN_SPARC", 0.0)  # no speed profile is that smooth
+    assert stroke(X)[0].duration == pytest.approx(tempo, rel=1e-9)
 
 
 def test_a_minimum_jerk_phase_has_a_symmetric_bell():

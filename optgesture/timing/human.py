@@ -14,7 +14,10 @@ The joint path is the one TOPP-RA times (the spline through the knots,
   while the other draws does not); mirrored hands draw alike. Where the arm's joints would
   race to keep that pace (:data:`JOINT_PACE`), they set it. The gain ``k`` rises from rest
   and falls back to it over :data:`RAMP` of each piece (:func:`optgesture.timing.minjerk.
-  plateau`), and is the same on every piece: one tempo. The hands hold still for
+  plateau`), and varies slowly along the piece, as high as the limits allow locally
+  (:mod:`optgesture.timing.gain`: the PR2's ball 6.41 -> 4.73 s at comfort 0.5, TOPP-RA's
+  3.65 s), unless that would roughen the hands' speed; each piece at its own limits
+  (:data:`GAIN` False: one tempo, ``k`` set by the tightest spot). The hands hold still for
   :data:`HOLD` at each corner stop. A stroke that turns back in joint space (a hammer's
   swing, :func:`optgesture.timing.phases.reversals`) also stops at its turns, without a hold,
   where that takes at most :data:`TURN_GAIN` of the time in one piece (a use gesture's
@@ -41,6 +44,7 @@ from scipy.ndimage import gaussian_filter1d
 from optgesture.errors import DurationError
 from optgesture.stopwatch import timed
 from optgesture.timing.clock import ClockedPath, clocked, dense_parameters
+from optgesture.timing.gain import hands_smoothness, varying_gain
 from optgesture.timing.minjerk import inverse
 from optgesture.timing.path import joint_spline, knot_parameters
 from optgesture.timing.phases import reversals
@@ -69,6 +73,9 @@ SMOOTHING = 0.3
 #: time in one piece (each piece is a spline of its own, off the path the collision avoidance
 #: saw: Talos's points baseline, split at its turns, met fingertip with fingertip) [-].
 TURN_GAIN = 0.5
+#: Whether the gain varies along the stroke, as high as the limits allow locally
+#: (:mod:`optgesture.timing.gain`), or is one tempo for the whole stroke.
+GAIN = True
 #: Relative margin on the shortest duration, so the output's samples keep the limits [-].
 MARGIN = 1e-4
 #: Relative tolerance on a requested duration below the shortest [-].
@@ -143,6 +150,7 @@ def _path(
     size: float,
     ramp: float | None,
     velocity_limits: np.ndarray,
+    acceleration_limits: np.ndarray,
 ) -> tuple[ClockedPath | None, np.ndarray]:
     """A piece's clocked path and its knots' parameters; (None, zeros) if it does not move."""
     params = knot_parameters(X, None)
@@ -159,6 +167,12 @@ def _path(
         if w is not None:
             mean = float(np.trapezoid(w, grid)) / max(float(np.trapezoid(joints, grid)), 1e-300)
             w = (w**SOFT_MAX + (JOINT_PACE * mean * joints) ** SOFT_MAX) ** (1.0 / SOFT_MAX)
+            if GAIN:
+                score = hands_smoothness(hands, drawing[distinct])
+                path = varying_gain(
+                    spline, grid, w, ramp, ss, velocity_limits, acceleration_limits, score
+                )
+                return path, params
     if w is None:  # a phase, or hands that stay (to 1 nm): the joints' arc length
         w = joints
     return clocked(spline, grid, w, ramp, ss), params
@@ -222,7 +236,7 @@ def human_timing(
     def stroke(cuts: list[int]) -> tuple[list, np.ndarray, float]:
         """The pieces between ``cuts``, their clocks' lengths, and the slowest one's pace."""
         pieces = [
-            _path(X[i : j + 1], interpolation, hands, draw[i : j + 1], size, RAMP, v)
+            _path(X[i : j + 1], interpolation, hands, draw[i : j + 1], size, RAMP, v, a)
             for i, j in zip(cuts[:-1], cuts[1:], strict=True)
         ]
         lengths = np.array([0.0 if p is None else p.length for p, _ in pieces])
@@ -232,7 +246,8 @@ def human_timing(
         )
         return pieces, lengths, pace
 
-    # one tempo: each piece's duration in proportion to its clock, the slowest piece's pace
+    # each piece's duration in proportion to its clock, the slowest piece's pace (one tempo;
+    # with the varying gain each clock is its piece's shortest duration)
     cuts = [first, *held, last]
     strokes, lengths, pace = stroke(cuts)
     turns = sorted({first, last, *held, *reversals(X, first, last)})
@@ -240,8 +255,8 @@ def human_timing(
         split = stroke(turns)
         if split[2] * split[1].sum() < TURN_GAIN * pace * lengths.sum():
             cuts, (strokes, lengths, pace) = turns, split
-    phases = [_path(X[: first + 1], "cubic", hands, None, size, None, v)]
-    phases.append(_path(X[last:], "cubic", hands, None, size, None, v))
+    phases = [_path(X[: first + 1], "cubic", hands, None, size, None, v, a)]
+    phases.append(_path(X[last:], "cubic", hands, None, size, None, v, a))
     holds = HOLD * len(held)
     moving = pace * float(lengths.sum())
     shortest = moving + holds
