@@ -37,7 +37,7 @@ from scipy.ndimage import gaussian_filter1d, maximum_filter1d
 
 from optgesture.timing.clock import ClockedPath, clocked
 from optgesture.timing.minjerk import inverse
-from optgesture.timing.motion import MOTION_RATE, sparc
+from optgesture.timing.motion import SPARC_CUTOFF, sparc
 
 #: Width of the running maximum of the local need, a share of the stroke piece's clock (0.05:
 #: the ball 7.3 s, the clock bending too fast; 0.2: 5.2 s) [-].
@@ -57,6 +57,9 @@ SIGMA = 0.025
 #: sampling of the drawn runs); 0 is one tempo [-].
 BLENDS = (1.0, 0.75, 0.5, 0.25, 0.0)
 MIN_SPARC = -1.95
+#: Rate the guard samples the hands at [Hz]: 2.5x the Nyquist rate of SPARC's cutoff (the
+#: hands' forward kinematics took half the gain's time at the metric's 200 Hz).
+GUARD_RATE = 5.0 * SPARC_CUTOFF
 #: Uniform samples of the clock the local pace is smoothed on [-].
 SAMPLES = 1001
 
@@ -125,10 +128,10 @@ def hands_smoothness(
     which = drawing.any(axis=0) if drawing.any() else np.ones(drawing.shape[1], bool)
 
     def score(path: ClockedPath, duration: float) -> float:
-        n = max(3, int(np.ceil(duration * MOTION_RATE)) + 1)
+        n = max(3, int(np.ceil(duration * GUARD_RATE)) + 1)
         P = hands(path.state(np.linspace(0.0, 1.0, n), duration)[0])[:, which]
         speed = np.linalg.norm(np.gradient(P, duration / (n - 1), axis=0), axis=2)
-        return min(sparc(v, MOTION_RATE) for v in speed.T)
+        return min(sparc(v, (n - 1) / duration) for v in speed.T)
 
     return score
 
