@@ -33,13 +33,23 @@ rest:                            # [rad] hands raised in front, at (0.60, +-0.39
   r_wrist_flex_joint: -0.3
   r_wrist_roll_joint: 0.0
 limits:
-  # velocity limits come from the URDF; URDFs carry no acceleration limits [rad/s^2]
-  default_acceleration: 4.0
+  # velocity limits come from the URDF; URDFs carry no acceleration limits, nor do the PR2's
+  # MoveIt configs (has_acceleration_limits: false) [rad/s^2]. These are half the torque
+  # capacity at the worst of 31 gesture postures (the rest and 6 along each PR2 problem's
+  # path): the arms are counterbalanced, so a motor's torque goes to inertia, and joint j
+  # at effort e_j reaches e_j / sum_k |M_jk| with every joint accelerating its worst way
+  # (shoulder pan 6.6, lift 9.2, upper-arm roll 20.6, elbow 22.7, forearm roll 156, wrist
+  # flex 73, wrist roll 189; at the rest 11.2 / 12.6 / 24 / 32); the other half is left to
+  # the Coriolis torques, and every joint but the shoulders' pan and lift is capped at 10.
+  # The effort check still judges the torques against the URDF's effort limits: the peak
+  # share over the PR2 problems 0.34 -> 0.42 (optimal, the torus), 0.12 -> 0.18 (human); the
+  # ball's stroke 2.58 -> 2.10 s (optimal), 4.73 -> 3.80 s (human at comfort 0.5).
+  default_acceleration: 10.0
   acceleration:
-    l_shoulder_pan_joint: 3.0
-    r_shoulder_pan_joint: 3.0
-    l_shoulder_lift_joint: 3.0
-    r_shoulder_lift_joint: 3.0
+    l_shoulder_pan_joint: 3.3
+    r_shoulder_pan_joint: 3.3
+    l_shoulder_lift_joint: 4.6
+    r_shoulder_lift_joint: 4.6
 dynamics:                        # the effort check (joint torques against the URDF's limits)
   # the PR2's arms are counterbalanced by springs: they float where they are left, so the
   # motors supply only the inertial and Coriolis torques (gravity alone needs 54 Nm at the
