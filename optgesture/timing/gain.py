@@ -17,8 +17,9 @@ maximum of ``T`` (in ``log T``, a running maximum over :data:`WIDTH` of the cloc
 Gaussian of sigma :data:`SIGMA`), at most :data:`RANGE` apart over the piece, repeated
 :data:`ITERATIONS` times as the clocked path changes with its clock. A smooth function of
 the clock, the gain keeps the accelerations continuous; the power law holds where it is
-nearly constant. On the PR2 at comfort 0.5 the ball's stroke took 6.41 -> 4.73 s (TOPP-RA
-3.65 s), the traced box 8.10 -> 6.66 s, the torus 13.1 -> 10.9 s.
+nearly constant. On the PR2 at comfort 0.5 (of its former 3 / 4 rad/s^2) the ball's stroke
+took 6.41 -> 4.73 s (TOPP-RA 3.65 s), the traced box 8.10 -> 6.66 s, the torus 13.1 ->
+10.9 s; at comfort 1, 4.53 -> 3.34 s (TOPP-RA 2.58 s).
 
 A varying gain speeds the hands up and slows them down along a stroke, which a spectral
 arc length reads as several movements: the variation is taken to the first power of

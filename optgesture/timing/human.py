@@ -15,8 +15,9 @@ The joint path is the one TOPP-RA times (the spline through the knots,
   race to keep that pace (:data:`JOINT_PACE`), they set it. The gain ``k`` rises from rest
   and falls back to it over :data:`RAMP` of each piece (:func:`optgesture.timing.minjerk.
   plateau`), and varies slowly along the piece, as high as the limits allow locally
-  (:mod:`optgesture.timing.gain`: the PR2's ball 6.41 -> 4.73 s at comfort 0.5, TOPP-RA's
-  3.65 s), unless that would roughen the hands' speed; each piece at its own limits
+  (:mod:`optgesture.timing.gain`: the PR2's ball 6.41 -> 4.73 s at comfort 0.5 of the
+  former 3 / 4 rad/s^2, TOPP-RA's 3.65 s; 3.80 s at today's, TOPP-RA's 3.04 s), unless
+  that would roughen the hands' speed; each piece at its own limits
   (:data:`GAIN` False: one tempo, ``k`` set by the tightest spot). The hands hold still for
   :data:`HOLD` at each corner stop. A stroke that turns back in joint space (a hammer's
   swing, :func:`optgesture.timing.phases.reversals`) also stops at its turns, without a hold,
