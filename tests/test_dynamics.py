@@ -240,3 +240,23 @@ def test_config_effort_limits_replace_the_urdf(tmp_path):
     r = load_robot(p)
     assert r.effort_limits[r.joint_names.index("l_wrist_roll_joint")] == 2.5
     assert r.effort_limits[r.joint_names.index("r_wrist_roll_joint")] == 10.0  # the URDF's
+
+
+def test_the_pr2_acceleration_limits_leave_half_its_torque_to_spare():
+    # counterbalanced arms: the motors' torque goes to inertia; with every joint accelerating
+    # at a_j's rate its worst way, joint j needs a_j sum_k |M_jk|: at most half its effort at
+    # the rest (the config's derivation took the worst of 31 gesture postures), at most 2/3
+    # anywhere in the joint limits (random postures: 1 / 1.61)
+    import pinocchio as pin
+
+    robot = load_robot("pr2")
+    data = robot.model.createData()
+    rng = np.random.default_rng(7)
+
+    def spare(angles: np.ndarray) -> float:
+        M = pin.crba(robot.model, data, robot.q_from_angles(angles))
+        M = np.triu(M) + np.triu(M, 1).T
+        return float(np.min(robot.effort_limits / (robot.acceleration_limits * np.abs(M).sum(1))))
+
+    assert spare(robot.rest) >= 2.0
+    assert min(spare(random_angles(robot, rng)) for _ in range(200)) >= 1.5

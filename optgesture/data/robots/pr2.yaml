@@ -40,7 +40,8 @@ limits:
   # at effort e_j reaches e_j / sum_k |M_jk| with every joint accelerating its worst way
   # (shoulder pan 6.6, lift 9.2, upper-arm roll 20.6, elbow 22.7, forearm roll 156, wrist
   # flex 73, wrist roll 189; at the rest 11.2 / 12.6 / 24 / 32); the other half is left to
-  # the Coriolis torques, and every joint but the shoulders' pan and lift is capped at 10.
+  # the Coriolis torques (anywhere in the joint limits, 200 random postures: 1 / 1.61 of the
+  # effort), and every joint but the shoulders' pan and lift is capped at 10.
   # The effort check still judges the torques against the URDF's effort limits: the peak
   # share over the PR2 problems 0.34 -> 0.42 (optimal, the torus), 0.12 -> 0.18 (human); the
   # ball's stroke 2.58 -> 2.10 s (optimal), 4.73 -> 3.80 s (human at comfort 0.5).
