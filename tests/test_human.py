@@ -253,3 +253,30 @@ def test_a_stroke_that_turns_back_stops_at_its_turn():
     # out and back take the same time (one tempo, the same path), no hold at the turn
     out, back = stroke(X[:5])[0].duration, stroke(X[4:])[0].duration
     assert timed.duration == pytest.approx(out + back, rel=1e-3)
+
+
+def test_a_near_still_clock_neither_overflows_nor_leaves_a_span_empty():
+    """A hand all but still over half a piece (the say ball at 0.6x its size, comfort 0.8) made
+    the smooth maxima overflow (``x ** 8`` of 1e40) and the quintic's uniform knots cover a
+    stretch of clock with no sample (a NaN fit, a traceback from the pipeline)."""
+    from optgesture.timing.clock import clocked, dense_parameters
+    from optgesture.timing.path import joint_spline
+
+    rate = np.array([1.0, 1e-60, 1e-290, 1.0])
+    w = np.array([1e-250, 1.0, 2.0, 1e-250])
+    out = gain._bounded(w, rate)
+    assert np.isfinite(out).all() and (out >= w * (1 - 1e-12)).all()
+    slow = w / rate  # the same smooth maximum in logs
+    lb = np.log(slow.max() / gain.RANGE)
+    logs = np.logaddexp(gain.SOFT * np.log(slow), gain.SOFT * lb) / gain.SOFT
+    assert np.log(out / rate) == pytest.approx(logs, rel=1e-12, abs=1e-12)
+
+    knots = np.linspace(0.0, 1.0, 6)
+    X = np.column_stack([np.sin(3 * knots), knots**2])
+    spline = joint_spline(knots, X, "cubic")
+    grid = dense_parameters(knots)
+    still = np.where(grid < 0.5, 1e-9, 1.0)  # the clock barely runs over the first half
+    path = clocked(spline, grid, still, None, knots)
+    q = path.state(np.linspace(0.0, 1.0, 101), 1.0)[0]
+    assert np.isfinite(q).all()
+    assert path.path(path.knot_clock) == pytest.approx(X, abs=1e-7)

@@ -155,11 +155,36 @@ def clocked(
     # samples' spacing (close at the ends, where the clamped spline stops in s)
     spans = max(MIN_SPANS, SPANS_PER_INTERVAL * (len(knots) - 1))
     inner = np.linspace(0.0, 1.0, spans + 1)[1:-1]
-    t = np.concatenate((np.zeros(6), inner, np.ones(6)))
-    fit = make_lsq_spline(u, spline(grid), t, k=5, axis=0)
+    Q = spline(grid)
+    fit = _lsq(u, Q, inner)
+    if not np.isfinite(fit.c).all():  # a stretch of clock without samples: knots by the data
+        fit = _lsq(u, Q, np.quantile(u, np.linspace(0.0, 1.0, spans + 1)[1:-1]))
     # through the knots exactly (the fit is a micro-radian off): a cubic through its misses
     miss = CubicSpline(at_knots, spline(knots) - fit(at_knots), axis=0)
     return ClockedPath(_Sum(fit, miss), length, ramp, u, np.asarray(knots, float), at_knots)
+
+
+def _lsq(u: np.ndarray, Q: np.ndarray, inner: np.ndarray) -> Any:
+    """The least-squares quintic through the samples ``Q`` at clock ``u``, inner knots given.
+
+    Where the clock barely runs (a hand all but still), uniform knots can leave a span
+    without samples (Schoenberg-Whitney fails) and the fit is NaN; its coefficients are then
+    not finite, and the caller takes knots at the samples' quantiles instead.
+    """
+    t = np.concatenate((np.zeros(6), inner, np.ones(6)))
+    try:
+        return make_lsq_spline(u, Q, t, k=5, axis=0)
+    except (ValueError, np.linalg.LinAlgError):
+        return _NAN
+
+
+class _NaN:
+    """A fit that failed (its coefficients are NaN)."""
+
+    c = np.array([np.nan])
+
+
+_NAN = _NaN()
 
 
 class _Sum:

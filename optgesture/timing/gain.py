@@ -113,7 +113,8 @@ def _bounded(w: np.ndarray, rate: np.ndarray) -> np.ndarray:
     """
     slow = w / np.maximum(rate, 1e-300)  # 1 / the gain
     bound = float(slow.max()) / RANGE
-    return rate * (slow**SOFT + bound**SOFT) ** (1.0 / SOFT)
+    top = np.maximum(slow, bound)  # scaled out, so that a near-still rate cannot overflow
+    return rate * top * ((slow / top) ** SOFT + (bound / top) ** SOFT) ** (1.0 / SOFT)
 
 
 def hands_smoothness(

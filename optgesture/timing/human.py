@@ -167,7 +167,9 @@ def _path(
         w = _rate(spline, grid, ss, hands, drawing[distinct], size)
         if w is not None:
             mean = float(np.trapezoid(w, grid)) / max(float(np.trapezoid(joints, grid)), 1e-300)
-            w = (w**SOFT_MAX + (JOINT_PACE * mean * joints) ** SOFT_MAX) ** (1.0 / SOFT_MAX)
+            pace = JOINT_PACE * mean * joints
+            top = np.maximum(np.maximum(w, pace), 1e-300)  # scaled out: no overflow
+            w = top * ((w / top) ** SOFT_MAX + (pace / top) ** SOFT_MAX) ** (1.0 / SOFT_MAX)
             if GAIN:
                 score = hands_smoothness(hands, drawing[distinct])
                 path = varying_gain(
