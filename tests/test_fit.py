@@ -51,7 +51,8 @@ def unfitted(say_ball, tmp_path_factory):
     """Fitting off, one degradation step allowed: today's degradation, and the stroke as given."""
     data = copy.deepcopy(say_ball)
     data["degradation"] = {"steps": ["fewer_points"], "min_points": 12}
-    r = _solve(data, tmp_path_factory.mktemp("off"), fit={"enabled": False})
+    # 2.5 s: the ball, timed at comfort 0.5, takes 3.42 s (its own 3.5 s budget fits)
+    r = _solve(data, tmp_path_factory.mktemp("off"), fit={"enabled": False}, stroke_budget=2.5)
     seen = re.match(r"stroke_budget: stroke ([0-9.]+) s exceeds", r.degradation[0]["why"])
     assert seen, r.degradation
     return r, float(seen.group(1))
@@ -77,7 +78,8 @@ def test_a_stroke_a_little_over_its_budget_is_timed_faster(say_ball, unfitted, t
     assert r.degradation == []  # no points dropped
     assert r.loaded.spec.sampling.n == 24 and r.loaded.spec.object.size == 0.28
     (step,) = r.fit
-    raised = round(0.5 * (first / (MARGIN * budget)) ** 2, 4)  # D ~ comfort^(-1/2)
+    assert step.stroke_before == pytest.approx(first, abs=1e-3)  # the message's 3 decimals
+    raised = round(0.5 * (step.stroke_before / (MARGIN * budget)) ** 2, 4)  # D ~ comfort^(-1/2)
     assert (step.lever, step.key, step.before, step.after) == (
         "faster",
         "timing.comfort",

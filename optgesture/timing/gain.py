@@ -61,6 +61,8 @@ MIN_SPARC = -1.95
 #: Rate the guard samples the hands at [Hz]: 2.5x the Nyquist rate of SPARC's cutoff (the
 #: hands' forward kinematics took half the gain's time at the metric's 200 Hz).
 GUARD_RATE = 5.0 * SPARC_CUTOFF
+#: The most samples the guard takes of a piece (a piece of hours, its clock all but stopped) [-].
+GUARD_SAMPLES = 100_001
 #: Uniform samples of the clock the local pace is smoothed on [-].
 SAMPLES = 1001
 
@@ -130,7 +132,9 @@ def hands_smoothness(
     which = drawing.any(axis=0) if drawing.any() else np.ones(drawing.shape[1], bool)
 
     def score(path: ClockedPath, duration: float) -> float:
-        n = max(3, int(np.ceil(duration * GUARD_RATE)) + 1)
+        if not np.isfinite(duration) or duration <= 0.0:
+            return -np.inf  # no smoothness to speak of: the one tempo's is taken
+        n = int(min(GUARD_SAMPLES, max(3, np.ceil(duration * GUARD_RATE) + 1)))
         P = hands(path.state(np.linspace(0.0, 1.0, n), duration)[0])[:, which]
         speed = np.linalg.norm(np.gradient(P, duration / (n - 1), axis=0), axis=2)
         return min(sparc(v, (n - 1) / duration) for v in speed.T)

@@ -67,6 +67,8 @@ CURVATURE_RANGE = (1.0, 20.0)
 #: the ball's 6.3 -> 6.4 s, the ellipse's exponent -0.325 -> -0.304.
 JOINT_PACE = 0.7
 SOFT_MAX = 8.0
+#: The varying gain's piece may take at most this many times the one tempo's [-].
+GAIN_WORST = 2.0
 #: Gaussian smoothing of the log curvature (a cubic spline's has kinks at the knots), its
 #: sigma a share of a knot interval [-].
 SMOOTHING = 0.3
@@ -175,7 +177,14 @@ def _path(
                 path = varying_gain(
                     spline, grid, w, ramp, ss, velocity_limits, acceleration_limits, score
                 )
-                return path, params
+                tempo = clocked(spline, grid, w, ramp, ss)
+                # the varying gain saves time; where it costs far more (a clock all but
+                # stopped on a stretch: the hoop's piece of 1e34 s), the one tempo is kept, at
+                # its own limits as the varying gain's pieces are
+                one = tempo.shortest(velocity_limits, acceleration_limits)
+                if np.isfinite(path.length) and path.length <= GAIN_WORST * one:
+                    return path, params
+                return clocked(spline, grid, w * one / tempo.length, ramp, ss), params
     if w is None:  # a phase, or hands that stay (to 1 nm): the joints' arc length
         w = joints
     return clocked(spline, grid, w, ramp, ss), params
