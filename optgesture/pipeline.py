@@ -278,10 +278,11 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
         goals = make_goals(loaded, robot, obj, samples)  # also checks the knots against the tuples
         candidates = None if s.object.keyframes is not None else shape_candidates(loaded, obj)
         K = s.optimization.knots or goals.n_tuples  # the stroke's
+        comfort = comfort_of(s.timing, robot.config.comfort)
+        drawn = samples.drawn(goals.indices)  # whether each hand draws at each tuple
         step = None
         if s.timing.duration is not None:
-            v = robot.velocity_limits * comfort_of(s.timing, robot.config.comfort)[0]
-            step = v * s.timing.duration / max(K - 1, 1)
+            step = robot.velocity_limits * comfort[0] * s.timing.duration / max(K - 1, 1)
         K_all, _, kt = knot_layout(s.optimization, goals.n_tuples, s.timing.phases)
         image = None
         leg = s.legibility
@@ -334,7 +335,7 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
         initial,
         samples.stops,
         guide,
-        samples.drawn(goals.indices),
+        drawn,
     )
     target_times = timed.knot_times[path.knot_of_tuple]
     with stage("legibility"):  # the schedule: what is said when
@@ -353,7 +354,7 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
             timed.accelerations,
             robot.velocity_limits,
             robot.acceleration_limits,
-            comfort_of(s.timing, robot.config.comfort),
+            comfort,
         )
     )
     if view is not None:
@@ -386,12 +387,11 @@ def _solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result
                 shape,
                 obj,
                 candidates,
-                (target_times, samples.drawn(goals.indices)),
+                (target_times, drawn),
             )
         )
         metrics["dimensionless_jerk"] = trajectory_jerk(timed)
-        drawing = (target_times, samples.drawn(goals.indices))
-        metrics.update(motion_metrics(robot, timed, plan.stroke, drawing))
+        metrics.update(motion_metrics(robot, timed, plan.stroke, (target_times, drawn)))
     report = Report(tuple(checks), report.targets, metrics)
     log.info("%s: %s", loaded.name, report.summary())
     return Result(loaded, robot, obj, samples, goals, path, timed, report, audience, plan)

@@ -108,6 +108,12 @@ def smooth_maximum(pace: np.ndarray, shares: np.ndarray, width: float | None = N
     return np.exp(np.interp(shares, grid, lp))
 
 
+def soft_maximum(a: np.ndarray, b: np.ndarray | float, power: float) -> np.ndarray:
+    """``(a^p + b^p)^(1/p)`` elementwise, scaled by the larger so that no power overflows."""
+    top = np.maximum(np.maximum(a, b), 1e-300)
+    return top * ((a / top) ** power + (b / top) ** power) ** (1.0 / power)
+
+
 def _bounded(w: np.ndarray, rate: np.ndarray) -> np.ndarray:
     """The clock ``w``, its gain over the power law's ``rate`` at most :data:`RANGE` x its lowest.
 
@@ -115,8 +121,7 @@ def _bounded(w: np.ndarray, rate: np.ndarray) -> np.ndarray:
     """
     slow = w / np.maximum(rate, 1e-300)  # 1 / the gain
     bound = float(slow.max()) / RANGE
-    top = np.maximum(slow, bound)  # scaled out, so that a near-still rate cannot overflow
-    return rate * top * ((slow / top) ** SOFT + (bound / top) ** SOFT) ** (1.0 / SOFT)
+    return rate * soft_maximum(slow, bound, SOFT)
 
 
 def hands_smoothness(

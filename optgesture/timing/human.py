@@ -45,7 +45,7 @@ from scipy.ndimage import gaussian_filter1d
 from optgesture.errors import DurationError
 from optgesture.stopwatch import timed
 from optgesture.timing.clock import ClockedPath, clocked, dense_parameters
-from optgesture.timing.gain import hands_smoothness, varying_gain
+from optgesture.timing.gain import hands_smoothness, soft_maximum, varying_gain
 from optgesture.timing.minjerk import inverse
 from optgesture.timing.path import joint_spline, knot_parameters
 from optgesture.timing.phases import reversals
@@ -169,9 +169,7 @@ def _path(
         w = _rate(spline, grid, ss, hands, drawing[distinct], size)
         if w is not None:
             mean = float(np.trapezoid(w, grid)) / max(float(np.trapezoid(joints, grid)), 1e-300)
-            pace = JOINT_PACE * mean * joints
-            top = np.maximum(np.maximum(w, pace), 1e-300)  # scaled out: no overflow
-            w = top * ((w / top) ** SOFT_MAX + (pace / top) ** SOFT_MAX) ** (1.0 / SOFT_MAX)
+            w = soft_maximum(w, JOINT_PACE * mean * joints, SOFT_MAX)
             if GAIN:
                 score = hands_smoothness(hands, drawing[distinct])
                 path = varying_gain(
