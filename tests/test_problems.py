@@ -14,6 +14,7 @@ import pytest
 import optgesture
 from optgesture.io.trajectory import read_trajectory
 
+from . import golden
 from .utils import CI, PROBLEMS, needs_icub
 
 SPECS = sorted(PROBLEMS.glob("*.yaml"))
@@ -205,3 +206,23 @@ def test_effort_recomputed(solved):
     # samples' or above (by up to 30% where the hands stop at a traced corner: the
     # acceleration steps there, between two 200 Hz samples)
     assert 0.7 * check["value"] <= worst <= check["value"] * (1 + 1e-9)
+
+
+def test_same_trajectory_as_the_reference(solved):
+    """The trajectory and the file's layout are those recorded in tests/data/golden: bit for
+    bit on the platform they were made on, within 1e-6 rad elsewhere (tests/golden.py)."""
+    result, doc = solved
+    name = result.loaded.spec.name
+    reference = golden.load(name)
+    assert reference is not None, f"no reference for {name}: python -m tests.golden {name}"
+    arrays, meta = reference
+    now = golden.record(result, doc)
+    assert now["keys"] == meta["keys"], "the trajectory file's layout changed (a new version?)"
+    for key in ("positions", "knots", "durations"):
+        assert now[key].shape == arrays[key].shape, key
+        if meta["platform"] == golden.fingerprint():
+            assert np.array_equal(now[key], arrays[key]), (
+                f"{key}: max difference {np.abs(now[key] - arrays[key]).max():.3g}"
+            )
+        else:
+            np.testing.assert_allclose(now[key], arrays[key], rtol=0, atol=golden.ELSEWHERE)
