@@ -1,7 +1,7 @@
 """The language front and the salience ranking: time from utterance to chosen object.
 
 100 utterances (presentatives, determiners, adjectives, plurals, compounds, synonyms), each
-through :func:`optgesture.say.choose` (noun phrases, category, candidates, the four factors,
+through :func:`optgesture.front.say.choose` (noun phrases, category, candidates, the four factors,
 the ranking) with the catalog and the robot loaded once before; the trajectory solve is not
 included. Issue 6's target: <= 5 ms each, so the front never delays the gesture.
 
@@ -15,10 +15,10 @@ import statistics
 import time
 from pathlib import Path
 
-from optgesture.catalog import load_catalog
+from optgesture.front.catalog import load_catalog
+from optgesture.front.salience import Context
+from optgesture.front.say import choose
 from optgesture.robot.model import load_robot
-from optgesture.salience import Context
-from optgesture.say import choose
 
 UTTERANCES = Path(__file__).with_name("utterances.tsv")
 

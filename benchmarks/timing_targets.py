@@ -2,8 +2,8 @@
 
 Solves every ``problems/*.yaml`` (``--quick``: pr2_ball, pr2_box_outline, pr2_torus) with each
 timing profile asked for, round-robin per problem so that a change in load affects them alike,
-and "This is a ball, round and smooth." through :func:`optgesture.say.choose` and
-:func:`optgesture.say.gesture_spec` (PR2). Per solve it prints the motion figures of
+and "This is a ball, round and smooth." through :func:`optgesture.front.say.choose` and
+:func:`optgesture.front.say.gesture_spec` (PR2). Per solve it prints the motion figures of
 :mod:`optgesture.timing.motion` (``verification.metrics``, the worst hand's): the stroke's
 duration, the power-law exponent and r, SPARC, speed peaks, the corner stops, the stroke's
 peak joint velocity and acceleration as shares of the limits, the whole trajectory's peak
@@ -60,8 +60,8 @@ from common import cache_folder, machine, print_footer, run_main  # noqa: E402
 
 import optgesture  # noqa: E402
 from optgesture.errors import OptGestureError  # noqa: E402
+from optgesture.front.say import choose, gesture_spec  # noqa: E402
 from optgesture.robot.model import load_robot  # noqa: E402
-from optgesture.say import choose, gesture_spec  # noqa: E402
 from optgesture.spec import spec_from_dict  # noqa: E402
 from optgesture.spec.schema import TimingSpec  # noqa: E402
 

@@ -22,10 +22,10 @@ _EXPORTS = {
     "CatalogError": "optgesture.errors",
     "LanguageError": "optgesture.errors",
     "NoIconicGesture": "optgesture.errors",
-    "load_catalog": "optgesture.catalog",
-    "Context": "optgesture.salience",
-    "choose": "optgesture.say",
-    "gesture_spec": "optgesture.say",
+    "load_catalog": "optgesture.front.catalog",
+    "Context": "optgesture.front.salience",
+    "choose": "optgesture.front.say",
+    "gesture_spec": "optgesture.front.say",
     "MeshError": "optgesture.errors",
     "MissingExtraError": "optgesture.errors",
     "SchedulerError": "optgesture.errors",
@@ -90,7 +90,6 @@ __all__ = [
 ]
 
 if TYPE_CHECKING:
-    from optgesture.catalog import load_catalog
     from optgesture.errors import (
         CatalogError,
         LanguageError,
@@ -109,11 +108,12 @@ if TYPE_CHECKING:
         UnreachableTargetsError,
         VerificationError,
     )
+    from optgesture.front.catalog import load_catalog
+    from optgesture.front.salience import Context
+    from optgesture.front.say import choose, gesture_spec
     from optgesture.io.trajectory import read_trajectory, write_trajectory
     from optgesture.pipeline import Result, solve
     from optgesture.robot.model import Robot, load_robot
-    from optgesture.salience import Context
-    from optgesture.say import choose, gesture_spec
     from optgesture.spec import (
         GestureSpec,
         LoadedSpec,

@@ -5,9 +5,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from optgesture.catalog import load_catalog
-from optgesture.catalog.catalog import BUNDLED, build_catalog
 from optgesture.errors import CatalogError
+from optgesture.front.catalog import load_catalog
+from optgesture.front.catalog.catalog import BUNDLED, build_catalog
 
 from .utils import DATA, write_yaml
 

@@ -7,9 +7,9 @@ import pytest
 
 import optgesture
 from optgesture import cli
+from optgesture.front.say import choose, gesture_spec
 from optgesture.io.trajectory import read_trajectory, to_dict, write_trajectory
 from optgesture.robot.model import load_robot
-from optgesture.say import choose, gesture_spec
 from optgesture.spec import spec_from_dict
 from optgesture.timing.fit import (
     EFFECTIVE,

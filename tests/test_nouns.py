@@ -2,8 +2,8 @@
 
 import pytest
 
-from optgesture.language.lexicon import singular
-from optgesture.language.nouns import noun_phrases
+from optgesture.front.language.lexicon import singular
+from optgesture.front.language.nouns import noun_phrases
 
 
 @pytest.mark.parametrize(

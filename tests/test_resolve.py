@@ -2,9 +2,9 @@
 
 import pytest
 
-from optgesture.catalog import load_catalog
 from optgesture.errors import LanguageError, NoIconicGesture
-from optgesture.language import resolve
+from optgesture.front.catalog import load_catalog
+from optgesture.front.language import resolve
 
 from .utils import ROOT
 

@@ -3,10 +3,10 @@
 import numpy as np
 import pytest
 
-from optgesture.catalog import load_catalog
+from optgesture.front.catalog import load_catalog
+from optgesture.front.salience import Context, rank
+from optgesture.front.salience import factors as f
 from optgesture.robot.model import load_robot
-from optgesture.salience import Context, rank
-from optgesture.salience import factors as f
 
 from .utils import DATA
 

@@ -5,9 +5,9 @@ import json
 import pytest
 
 from optgesture.errors import LanguageError
+from optgesture.front.salience import Context
+from optgesture.front.say import choose, gesture_spec
 from optgesture.robot.model import load_robot
-from optgesture.salience import Context
-from optgesture.say import choose, gesture_spec
 from tests.test_cli import assert_bad_input, invoke
 from tests.utils import DATA, write_yaml
 

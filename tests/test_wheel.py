@@ -129,7 +129,7 @@ def test_the_wheel_carries_the_licence_and_the_extras(built):
 def test_the_venv_imports_its_own_copy(venv):
     bin_dir, env = venv
     script = (
-        "import json, sys; import optgesture.cli, optgesture.pipeline, optgesture.say;"
+        "import json, sys; import optgesture.cli, optgesture.pipeline, optgesture.front.say;"
         "from optgesture.robot.config import ROBOTS_DIR, bundled_robots;"
         "print(json.dumps({'modules': [m.__file__ for n, m in sys.modules.items()"
         " if n.split('.')[0] == 'optgesture' and getattr(m, '__file__', None)],"

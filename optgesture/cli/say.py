@@ -27,8 +27,8 @@ from optgesture.errors import (
     RetimingError,
     SolveError,
 )
+from optgesture.front.salience.rank import FACTORS, context_from_file
 from optgesture.io.atomic import write_atomic
-from optgesture.salience.rank import FACTORS, context_from_file
 
 
 @app.command()
@@ -65,11 +65,11 @@ def say(
 
     Writes OUTPUT/trajectory.json and OUTPUT/choices.json (every choice and why).
     """
+    from optgesture.front.salience import Context
+    from optgesture.front.say import choose, gesture_spec
     from optgesture.io.trajectory import fit_block, write_trajectory
     from optgesture.pipeline import solve as solve_spec
     from optgesture.robot.model import load_robot
-    from optgesture.salience import Context
-    from optgesture.say import choose, gesture_spec
     from optgesture.spec import spec_from_dict
 
     _setup_logging(verbose)

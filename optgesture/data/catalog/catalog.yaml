@@ -1,4 +1,4 @@
-# The bundled object catalog (optgesture.catalog). Sizes are real-world largest extents [m].
+# The bundled object catalog (optgesture.front.catalog). Sizes are real-world largest extents [m].
 # A user catalog has the same form; its paths are relative to its own file.
 objects:
   - name: basketball

@@ -8,9 +8,9 @@ from typing import Annotated, Literal
 import numpy as np
 from pydantic import Field
 
-from optgesture.catalog.catalog import Entry
+from optgesture.front.catalog.catalog import Entry
+from optgesture.front.salience import factors
 from optgesture.robot.model import Robot
-from optgesture.salience import factors
 
 FACTORS = ("interaction", "strategy", "speech", "kinematic")
 

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import yaml
 
-LEXICON = Path(__file__).resolve().parents[1] / "data" / "catalog" / "lexicon.yaml"
+LEXICON = Path(__file__).resolve().parents[2] / "data" / "catalog" / "lexicon.yaml"
 
 IRREGULAR = {
     "dice": "die",

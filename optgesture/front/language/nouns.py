@@ -14,7 +14,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from optgesture.language.lexicon import singular
+from optgesture.front.language.lexicon import singular
 
 _TOKEN = re.compile(r"[A-Za-z][A-Za-z'-]*|\d+|[.,;:!?]")
 DETERMINERS = {

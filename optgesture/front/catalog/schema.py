@@ -57,7 +57,7 @@ class EntrySpec(_Strict):
         outline: a 2D outline file (SVG or DXF), if it has one.
         size: real-world largest extent [m].
         complexity: how hard it is to trace, in [0, 1]; default: measured
-            (:func:`optgesture.catalog.complexity.complexity`).
+            (:func:`optgesture.front.catalog.complexity.complexity`).
         use: a use gesture, if it has one.
 
     """

@@ -1,6 +1,6 @@
 """From an utterance to a catalog category (or one named object).
 
-The noun phrases (:mod:`optgesture.language.nouns`) are tried in order, the presented one
+The noun phrases (:mod:`optgesture.front.language.nouns`) are tried in order, the presented one
 first: the phrase's last two words, then its head, as an object's name or alias (that object
 alone is a candidate: "a tennis ball"), else as a category word (the category's name, or a
 lexicon synonym or hypernym: "an orb" -> ball). The caller may name the noun instead.
@@ -11,10 +11,10 @@ from __future__ import annotations
 import difflib
 from dataclasses import dataclass
 
-from optgesture.catalog.catalog import Catalog, Entry
 from optgesture.errors import LanguageError, NoIconicGesture, short_repr
-from optgesture.language.lexicon import singular
-from optgesture.language.nouns import NounPhrase, noun_phrases, words_of
+from optgesture.front.catalog.catalog import Catalog, Entry
+from optgesture.front.language.lexicon import singular
+from optgesture.front.language.nouns import NounPhrase, noun_phrases, words_of
 
 
 @dataclass(frozen=True)

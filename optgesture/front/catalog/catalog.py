@@ -15,13 +15,13 @@ from pathlib import Path
 import numpy as np
 import trimesh
 
-from optgesture.catalog.complexity import complexity, front_silhouette
-from optgesture.catalog.schema import CatalogFile, EntrySpec
 from optgesture.errors import CatalogError, MeshError, UnknownNameError
+from optgesture.front.catalog.complexity import complexity, front_silhouette
+from optgesture.front.catalog.schema import CatalogFile, EntrySpec
 from optgesture.shapes import PRIMITIVES, load_mesh, make_primitive, normalize
 from optgesture.spec.load import read_yaml, validate_model
 
-BUNDLED = Path(__file__).resolve().parents[1] / "data" / "catalog" / "catalog.yaml"
+BUNDLED = Path(__file__).resolve().parents[2] / "data" / "catalog" / "catalog.yaml"
 SLAB = 0.02  # thickness of an extruded 2D outline, over its size
 REACH_SAMPLES = 24  # unit-size surface samples kept for the reachability factor
 
@@ -172,7 +172,7 @@ def _cached(paths: tuple[str, ...]) -> Catalog:
 
 def build_catalog(paths: list[Path]) -> Catalog:
     """Load and merge catalog files (no cache); see :func:`load_catalog`."""
-    from optgesture.language.lexicon import lexicon_words
+    from optgesture.front.language.lexicon import lexicon_words
 
     entries: list[Entry] = []
     names: dict[str, Entry] = {}

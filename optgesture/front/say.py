@@ -1,9 +1,10 @@
-"""All four modules in one call: utterance -> object -> ranked example -> timed gesture.
+"""The seed's modules in one call: utterance -> object -> ranked example -> gesture spec.
 
-:func:`choose` runs the language front (:mod:`optgesture.language`) and the salience ranking
-(:mod:`optgesture.salience`) over the catalog (:mod:`optgesture.catalog`); :func:`gesture_spec`
-writes the chosen example as a gesture problem; :func:`say` solves it with
-:func:`optgesture.solve`. The choices are reported with every candidate's factor scores.
+:func:`choose` runs the language front (:mod:`optgesture.front.language`) and the salience
+ranking (:mod:`optgesture.front.salience`) over the catalog (:mod:`optgesture.front.catalog`);
+:func:`gesture_spec` writes the chosen example as a gesture problem, which the caller solves
+with :func:`optgesture.solve` (``optgesture say`` does). The choices are reported with every
+candidate's factor scores.
 """
 
 from __future__ import annotations
@@ -15,12 +16,12 @@ from typing import Any
 
 import trimesh
 
-from optgesture.catalog import Catalog, load_catalog
+from optgesture.front.catalog import Catalog, load_catalog
+from optgesture.front.language import Resolution, resolve
+from optgesture.front.salience import Choice, Context, rank
+from optgesture.front.salience.factors import budget, traced_size
 from optgesture.io.atomic import write_atomic
-from optgesture.language import Resolution, resolve
 from optgesture.robot.model import Robot, load_robot
-from optgesture.salience import Choice, Context, rank
-from optgesture.salience.factors import budget, traced_size
 
 log = logging.getLogger(__name__)
 

@@ -1,6 +1,6 @@
 """The language front: from an utterance to the object category it presents."""
 
-from optgesture.language.nouns import NounPhrase, noun_phrases
-from optgesture.language.resolve import Resolution, resolve
+from optgesture.front.language.nouns import NounPhrase, noun_phrases
+from optgesture.front.language.resolve import Resolution, resolve
 
 __all__ = ["NounPhrase", "Resolution", "noun_phrases", "resolve"]
