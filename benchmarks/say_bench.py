@@ -15,8 +15,8 @@ import statistics
 import time
 from pathlib import Path
 
-from optgesture.front.catalog import load_catalog
-from optgesture.front.salience import Context
+from optgesture.front.catalog.catalog import load_catalog
+from optgesture.front.salience.context import Context
 from optgesture.front.say import choose
 from optgesture.robot.model import load_robot
 

@@ -22,8 +22,8 @@ _EXPORTS = {
     "CatalogError": "optgesture.errors",
     "LanguageError": "optgesture.errors",
     "NoIconicGesture": "optgesture.errors",
-    "load_catalog": "optgesture.front.catalog",
-    "Context": "optgesture.front.salience",
+    "load_catalog": "optgesture.front.catalog.catalog",
+    "Context": "optgesture.front.salience.context",
     "choose": "optgesture.front.say",
     "gesture_spec": "optgesture.front.say",
     "MeshError": "optgesture.errors",
@@ -108,8 +108,8 @@ if TYPE_CHECKING:
         UnreachableTargetsError,
         VerificationError,
     )
-    from optgesture.front.catalog import load_catalog
-    from optgesture.front.salience import Context
+    from optgesture.front.catalog.catalog import load_catalog
+    from optgesture.front.salience.context import Context
     from optgesture.front.say import choose, gesture_spec
     from optgesture.io.trajectory import read_trajectory, write_trajectory
     from optgesture.pipeline import Result, solve

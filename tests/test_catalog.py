@@ -5,9 +5,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from optgesture.errors import CatalogError
-from optgesture.front.catalog import load_catalog
-from optgesture.front.catalog.catalog import BUNDLED, build_catalog
+from optgesture.errors import CatalogError, UnknownNameError
+from optgesture.front.catalog.catalog import BUNDLED, build_catalog, load_catalog
 
 from .utils import DATA, write_yaml
 
@@ -20,14 +19,17 @@ def test_bundled_catalog():
     reps = {r for e in c.entries for r in e.meshes}
     assert reps == {"form", "outline"}  # 3D meshes and 2D outlines
     for e in c.entries:
-        for rep, mesh in e.meshes.items():
-            assert np.isclose(mesh.extents.max(), 1.0)  # unit size; e.spec.size is the real one
-            assert 0.0 <= e.complexity[rep] <= 1.0 and e.samples[rep].shape == (24, 3)
+        for rep in e.representations:
+            if rep.mesh is not None:  # unit size; e.spec.size is the real one
+                assert np.isclose(rep.mesh.extents.max(), 1.0)
+                assert rep.samples.shape == (24, 3)
+            assert 0.0 <= rep.complexity <= 1.0
+            assert not rep.samples.flags.writeable  # the catalog is cached
 
 
 def test_complexity_orders_shapes():
     c = load_catalog()
-    comp = {e.name: max(e.complexity.values()) for e in c.entries}
+    comp = {e.name: max(r.complexity for r in e.representations) for e in c.entries}
     assert comp["cube"] < comp["basketball"] < comp["star"]  # corners, curves, concavity
     assert comp["star"] > 0.3  # 10 corners and half its hull empty
 
@@ -43,7 +45,7 @@ def test_user_catalog_merges():
     c = load_catalog([EXTRA])
     assert {"badge", "bangle", "giant ring", "pebble"} <= {e.name for e in c.entries}
     assert c.names["medal"].name == "badge" and set(c.names["badge"].meshes) == {"form", "outline"}
-    assert c.names["bangle"].complexity["form"] == 0.30  # given, not measured
+    assert c.names["bangle"].representation("form").complexity == 0.30  # given, not measured
     assert len(c.entries) == len(load_catalog().entries) + 4
 
 
@@ -110,4 +112,32 @@ def test_dxf_outline(tmp_path):
     )
     c = build_catalog([BUNDLED, path])
     mine, bundled = c.names["dxf star"], c.names["star"]
-    assert np.isclose(mine.complexity["outline"], bundled.complexity["outline"], atol=0.05)
+    mine_c, bundled_c = (e.representation("outline").complexity for e in (mine, bundled))
+    assert np.isclose(mine_c, bundled_c, atol=0.05)
+
+
+def test_ragged_keyframes(tmp_path):
+    # two hands in one keyframe, one in the next: numpy's ragged array was a traceback
+    e = _bad(
+        tmp_path,
+        "objects:\n  - {name: a, category: x, size: 0.2, "
+        "use: {keyframes: [[[0, 0, 0], [0, 0, 0]], [[0, 0, 0]]]}}\n",
+    )
+    assert e.key == "objects[0].use.keyframes" and "as many positions" in str(e)
+
+
+def test_cached_catalog_is_read_only():
+    c = load_catalog()
+    with pytest.raises(TypeError):
+        c.names["ball"] = c.names["basketball"]  # type: ignore[index]
+    with pytest.raises(TypeError):
+        c.words["orb"] = "box"  # type: ignore[index]
+    assert load_catalog().words["orb"] == "ball"
+
+
+def test_representation_of_an_unknown_kind():
+    star = load_catalog().names["star"]
+    assert [r.kind for r in star.representations] == ["outline"]
+    with pytest.raises(UnknownNameError) as exc:
+        star.representation("form")
+    assert "catalog object 'star'" in str(exc.value) and "outline" in str(exc.value)

@@ -2,8 +2,8 @@
 
 import pytest
 
-from optgesture.front.language.lexicon import singular
 from optgesture.front.language.nouns import noun_phrases
+from optgesture.front.language.plural import singular
 
 
 @pytest.mark.parametrize(

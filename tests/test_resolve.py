@@ -3,8 +3,8 @@
 import pytest
 
 from optgesture.errors import LanguageError, NoIconicGesture
-from optgesture.front.catalog import load_catalog
-from optgesture.front.language import resolve
+from optgesture.front.catalog.catalog import load_catalog
+from optgesture.front.language.resolve import resolve
 
 from .utils import ROOT
 

@@ -3,9 +3,11 @@
 import numpy as np
 import pytest
 
-from optgesture.front.catalog import load_catalog
-from optgesture.front.salience import Context, rank
+from optgesture.errors import UnknownNameError
+from optgesture.front.catalog.catalog import load_catalog
 from optgesture.front.salience import factors as f
+from optgesture.front.salience.context import Context
+from optgesture.front.salience.rank import rank
 from optgesture.robot.model import load_robot
 
 from .utils import DATA
@@ -46,11 +48,11 @@ def test_speech_budget_caps_complexity():
 
 
 def test_kinematic(pr2):
-    ball = load_catalog().names["basketball"]
-    assert f.kinematic(ball.samples["form"], 0.24, pr2) == 1.0
-    tiny = f.kinematic(ball.samples["form"], 0.02, pr2)  # drawn far bigger than it is
+    ball = load_catalog().names["basketball"].representation("form").samples
+    assert f.kinematic(ball, 0.24, pr2) == 1.0
+    tiny = f.kinematic(ball, 0.02, pr2)  # drawn far bigger than it is
     assert 0.5 <= tiny < 0.6
-    far = f.kinematic(ball.samples["form"] + [2.0, 0, 0], 0.24, pr2)  # out of reach
+    far = f.kinematic(ball + [2.0, 0, 0], 0.24, pr2)  # out of reach
     assert far == 0.0
 
 
@@ -94,3 +96,45 @@ def test_weights(pr2):
     rings = load_catalog().in_category("ring")
     only_kin = rank(rings, pr2, Context(importance=0.0, weights={"speech": 0.0}))
     assert only_kin[0].entry.name == "hoop"  # speech weighs nothing: the scale fit decides
+
+
+@pytest.mark.parametrize(
+    ("given", "mentions"),
+    [
+        ({"weights": {"speach": 0.0}}, ("factor 'speach'", "kinematic", "speech")),
+        ({"setting": "stadium"}, ("setting 'stadium'", "one_to_one", "public")),
+        ({"strategy": "mime"}, ("strategy 'mime'", "form", "use")),
+    ],
+)
+def test_context_names_its_bad_names(given, mentions):
+    # a misspelt factor used to weigh nothing silently (the others kept their weight 1)
+    with pytest.raises(UnknownNameError) as exc:
+        Context(**given)
+    assert all(m in str(exc.value) for m in mentions), str(exc.value)
+
+
+def test_context_weights_are_read_only():
+    given = {"speech": 0.5}
+    ctx = Context(weights=given)
+    given["speech"] = 2.0  # the caller's dict is copied
+    assert ctx.weight("speech") == 0.5 and ctx.weight("kinematic") == 1.0
+    with pytest.raises(TypeError):
+        ctx.weights["speech"] = 3.0  # type: ignore[index]
+
+
+def test_scores_are_the_factors_and_the_total_their_weighted_mean(pr2):
+    rings = load_catalog().in_category("ring")
+    ctx = Context(importance=0.2, viewers=4, weights={"speech": 2.0, "strategy": 0.5})
+    for c in rank(rings, pr2, ctx):
+        rep = c.entry.representation(c.representation)
+        by_hand = {
+            "interaction": f.interaction(c.representation, 4, None),
+            "strategy": 1.0,
+            "speech": f.speech(rep.complexity, 0.2),
+            "kinematic": f.kinematic(rep.samples, c.entry.spec.size, pr2),
+        }
+        assert c.scores.as_dict() == by_hand  # in the factors' order
+        weights = {"interaction": 1.0, "strategy": 0.5, "speech": 2.0, "kinematic": 1.0}
+        mean = sum(weights[k] * v for k, v in by_hand.items()) / 4.5
+        assert c.total == pytest.approx(mean, abs=1e-12)
+        assert c.scores.strongest() == max(by_hand, key=lambda k: by_hand[k])

@@ -5,7 +5,7 @@ import json
 import pytest
 
 from optgesture.errors import LanguageError
-from optgesture.front.salience import Context
+from optgesture.front.salience.context import Context
 from optgesture.front.say import choose, gesture_spec
 from optgesture.robot.model import load_robot
 from tests.test_cli import assert_bad_input, invoke

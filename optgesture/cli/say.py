@@ -27,7 +27,7 @@ from optgesture.errors import (
     RetimingError,
     SolveError,
 )
-from optgesture.front.salience.rank import FACTORS, context_from_file
+from optgesture.front.salience.context import FACTORS, context_from_file
 from optgesture.io.atomic import write_atomic
 
 
@@ -65,7 +65,7 @@ def say(
 
     Writes OUTPUT/trajectory.json and OUTPUT/choices.json (every choice and why).
     """
-    from optgesture.front.salience import Context
+    from optgesture.front.salience.context import Context
     from optgesture.front.say import choose, gesture_spec
     from optgesture.io.trajectory import fit_block, write_trajectory
     from optgesture.pipeline import solve as solve_spec

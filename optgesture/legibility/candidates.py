@@ -73,7 +73,7 @@ class Candidates:
 
 
 def _catalog_shapes() -> list[Candidate]:
-    from optgesture.front.catalog import load_catalog
+    from optgesture.front.catalog.catalog import load_catalog
 
     out = []
     for e in load_catalog().entries:

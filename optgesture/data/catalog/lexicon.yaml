@@ -1,5 +1,5 @@
 # Words that name a catalog category without being an object's name or alias: synonyms and
-# hypernyms (optgesture.front.language). Each word maps to one category; plurals are derived.
+# hypernyms (optgesture.front.catalog.lexicon). Each word maps to one category; plurals are derived.
 ball: [sphere, orb, globe, balloon, marble]
 box: [crate, carton, package, parcel, chest, present, gift, brick, cuboid]
 pyramid: [tetrahedron]

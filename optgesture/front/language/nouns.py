@@ -14,232 +14,19 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from optgesture.front.language.lexicon import singular
+from optgesture.front.language.plural import singular
+from optgesture.front.language.words import (
+    AMBIGUOUS,
+    COUNTS,
+    DETERMINERS,
+    FILLER,
+    FUNCTION,
+    NUMBERS,
+    PRESENTATIVES,
+    SUBJECTS,
+)
 
 _TOKEN = re.compile(r"[A-Za-z][A-Za-z'-]*|\d+|[.,;:!?]")
-DETERMINERS = {
-    "a",
-    "an",
-    "the",
-    "this",
-    "that",
-    "these",
-    "those",
-    "my",
-    "your",
-    "his",
-    "her",
-    "its",
-    "our",
-    "their",
-    "some",
-    "any",
-    "each",
-    "every",
-    "another",
-    "no",
-    "such",
-}
-NUMBERS = {
-    "one",
-    "two",
-    "three",
-    "four",
-    "five",
-    "six",
-    "seven",
-    "eight",
-    "nine",
-    "ten",
-    "several",
-    "many",
-    "few",
-    "both",
-    "all",
-}
-# subject pronouns: the word after one is its verb ("she brought the guitar")
-SUBJECTS = {"i", "you", "we", "they", "he", "she", "it"}
-# adverbs (of time, place, degree) that end a noun phrase: "a guitar yesterday" is a guitar
-ADVERBS = {
-    "yesterday",
-    "today",
-    "tomorrow",
-    "tonight",
-    "now",
-    "then",
-    "again",
-    "soon",
-    "later",
-    "ago",
-    "once",
-    "twice",
-    "always",
-    "never",
-    "often",
-    "sometimes",
-    "already",
-    "still",
-    "yet",
-    "really",
-    "quite",
-    "almost",
-    "together",
-    "everywhere",
-    "anyway",
-    "home",
-    "away",
-    "back",
-}
-# interjections and discourse markers: "Hmm, well, yes." has no noun (hmmm, ummm: fillers)
-INTERJECTIONS = set(
-    "hmm hm mhm uh uhm um er erm ah aha oh ooh wow well okay ok yeah yep yup nope nah hey "
-    "sure thanks thank sorry oops alright bye goodbye".split()
-)
-_FILLER = re.compile(r"h+m+|m+h*m+|u+h+m*|u+m+|e+r+m*|a+h+|o+h+")
-FUNCTION = (
-    {
-        "is",
-        "are",
-        "was",
-        "were",
-        "be",
-        "been",
-        "am",
-        "it",
-        "it's",
-        "this's",
-        "here",
-        "there",
-        "and",
-        "or",
-        "but",
-        "with",
-        "of",
-        "in",
-        "on",
-        "at",
-        "to",
-        "for",
-        "from",
-        "by",
-        "like",
-        "than",
-        "as",
-        "that's",
-        "which",
-        "who",
-        "what",
-        "where",
-        "when",
-        "how",
-        "i",
-        "you",
-        "we",
-        "they",
-        "he",
-        "she",
-        "me",
-        "him",
-        "them",
-        "us",
-        "look",
-        "see",
-        "have",
-        "has",
-        "had",
-        "do",
-        "does",
-        "did",
-        "can",
-        "could",
-        "will",
-        "would",
-        "shall",
-        "should",
-        "may",
-        "might",
-        "must",
-        "not",
-        "very",
-        "so",
-        "too",
-        "also",
-        "just",
-        "up",
-        "down",
-        "out",
-        "about",
-        "over",
-        "under",
-        "found",
-        "got",
-        "made",
-        "bought",
-        "want",
-        "wants",
-        "give",
-        "show",
-        "hold",
-        "take",
-        "let's",
-        "let",
-        "please",
-        "yes",
-        "hi",
-        "hello",
-    }
-    | DETERMINERS
-    | NUMBERS
-    | ADVERBS
-    | INTERJECTIONS
-)
-# function words that are nouns after a determiner ("a can", "the present", "a block")
-AMBIGUOUS = {
-    "well",
-    "can",
-    "will",
-    "may",
-    "might",
-    "must",
-    "found",
-    "show",
-    "hold",
-    "look",
-    "take",
-    "give",
-    "present",
-    "made",
-    "got",
-}
-PRESENTATIVES = (
-    ("this", "is"),
-    ("that", "is"),
-    ("these", "are"),
-    ("those", "are"),
-    ("here", "is"),
-    ("here", "are"),
-    ("it", "is"),
-    ("there", "is"),
-    ("there", "are"),
-    ("look", "at"),
-    ("this's",),
-    ("it's",),
-    ("that's",),
-    ("here's",),
-    ("there's",),
-)
-COUNTS = {
-    "one": 1,
-    "two": 2,
-    "three": 3,
-    "four": 4,
-    "five": 5,
-    "six": 6,
-    "seven": 7,
-    "eight": 8,
-    "nine": 9,
-    "ten": 10,
-}
 
 
 @dataclass(frozen=True)
@@ -272,62 +59,83 @@ def words_of(utterance: str) -> list[str]:
 
 
 def noun_phrases(utterance: str) -> list[NounPhrase]:
-    """Every noun phrase of an utterance, the presented one(s) first, then in order."""
+    """Every noun phrase of an utterance, the presented one(s) first, then in order.
+
+    Args:
+        utterance: the text.
+
+    Returns:
+        The phrases; none when it has no noun ("Hmm, well, yes.").
+
+    """
     toks = words_of(utterance)
-    low = ["hmm" if _FILLER.fullmatch(t.lower()) else t.lower() for t in toks]
+    low = ["hmm" if FILLER.fullmatch(t.lower()) else t.lower() for t in toks]
+    presented_at = _after_presentatives(low)
     phrases: list[NounPhrase] = []
     i = 0
+    while i < len(toks):
+        if not _is_content(low, i):
+            i += 1
+            continue
+        k = _phrase_end(low, i)
+        phrases.append(_phrase(toks, low, i, k, presented_at))
+        i = k
+    return sorted(phrases, key=lambda p: (not p.presented, p.start))
+
+
+def _after_presentatives(low: list[str]) -> set[int]:
+    """The word indices right after a presentative ("this is" ... -> the index of "...")."""
     presented_at = set()
     for j in range(len(low)):
         for pat in PRESENTATIVES:
             if tuple(low[j : j + len(pat)]) == pat:
                 presented_at.add(j + len(pat))
+    return presented_at
 
-    def content(j: int) -> bool:
-        if not low[j][0].isalpha():
-            return False
-        if j > 0 and low[j - 1] in SUBJECTS:  # "we played ...": a verb follows its subject
-            return False
-        if low[j] not in FUNCTION:
-            return True
-        after_det = j > 0 and (low[j - 1] in DETERMINERS or low[j - 1] in NUMBERS)
-        return low[j] in AMBIGUOUS and after_det
 
-    while i < len(toks):
-        if not content(i):
-            i += 1
-            continue
-        k = i + 1
-        while k < len(toks) and low[k][0].isalpha():
-            if low[k] in FUNCTION:
-                # "a soda can." : an ambiguous word ends a phrase when no content word follows
-                nxt = low[k + 1] if k + 1 < len(toks) else "."
-                if not (low[k] in AMBIGUOUS and (not nxt[0].isalpha() or nxt in FUNCTION)):
-                    break
-            k += 1
-        run = toks[i:k]
-        # what came before: determiners and numbers up to a presentative
-        b = i
-        count = None
-        while b > 0 and (
-            low[b - 1] in DETERMINERS or low[b - 1] in NUMBERS or low[b - 1].isdigit()
-        ):
-            b -= 1
-            w = low[b]
-            count = int(w) if w.isdigit() else COUNTS.get(w, count)
-        head_raw = run[-1].lower()
-        head = singular(head_raw)
-        compound = f"{run[-2].lower()} {head}" if len(run) > 1 else None
-        phrases.append(
-            NounPhrase(
-                words=tuple(run),
-                head=head,
-                compound=compound,
-                start=i,
-                plural=head != head_raw,
-                count=count,
-                presented=b in presented_at or i in presented_at,
-            )
-        )
-        i = k
-    return sorted(phrases, key=lambda p: (not p.presented, p.start))
+def _is_content(low: list[str], j: int) -> bool:
+    """Word ``j`` (of the lower-case tokens) can start a noun phrase."""
+    if not low[j][0].isalpha():
+        return False
+    if j > 0 and low[j - 1] in SUBJECTS:  # "we played ...": a verb follows its subject
+        return False
+    if low[j] not in FUNCTION:
+        return True
+    after_det = j > 0 and (low[j - 1] in DETERMINERS or low[j - 1] in NUMBERS)
+    return low[j] in AMBIGUOUS and after_det
+
+
+def _phrase_end(low: list[str], i: int) -> int:
+    """One past the last word of the phrase that starts at word ``i``."""
+    k = i + 1
+    while k < len(low) and low[k][0].isalpha():
+        if low[k] in FUNCTION:
+            # "a soda can." : an ambiguous word ends a phrase when no content word follows
+            nxt = low[k + 1] if k + 1 < len(low) else "."
+            if not (low[k] in AMBIGUOUS and (not nxt[0].isalpha() or nxt in FUNCTION)):
+                break
+        k += 1
+    return k
+
+
+def _phrase(toks: list[str], low: list[str], i: int, k: int, presented_at: set[int]) -> NounPhrase:
+    """The phrase of words ``i`` to ``k`` (excluded), with its count and whether presented."""
+    run = toks[i:k]
+    # what came before: determiners and numbers up to a presentative
+    b = i
+    count = None
+    while b > 0 and (low[b - 1] in DETERMINERS or low[b - 1] in NUMBERS or low[b - 1].isdigit()):
+        b -= 1
+        w = low[b]
+        count = int(w) if w.isdigit() else COUNTS.get(w, count)
+    head_raw = run[-1].lower()
+    head = singular(head_raw)
+    return NounPhrase(
+        words=tuple(run),
+        head=head,
+        compound=f"{run[-2].lower()} {head}" if len(run) > 1 else None,
+        start=i,
+        plural=head != head_raw,
+        count=count,
+        presented=b in presented_at or i in presented_at,
+    )

@@ -10,11 +10,32 @@ from __future__ import annotations
 
 import difflib
 from dataclasses import dataclass
+from typing import Literal
 
 from optgesture.errors import LanguageError, NoIconicGesture, short_repr
-from optgesture.front.catalog.catalog import Catalog, Entry
-from optgesture.front.language.lexicon import singular
+from optgesture.front.catalog.catalog import Catalog
+from optgesture.front.catalog.entry import Entry
 from optgesture.front.language.nouns import NounPhrase, noun_phrases, words_of
+from optgesture.front.language.plural import singular
+
+How = Literal["name", "alias", "category", "lexicon"]
+
+
+@dataclass(frozen=True)
+class Match:
+    """A word found in the catalog.
+
+    Attributes:
+        category: the category it names.
+        named: the one object it names, or None (a category word).
+        how: ``name`` or ``alias`` (an object's), ``category`` (the category's own name) or
+            ``lexicon`` (a synonym or hypernym of the bundled lexicon).
+
+    """
+
+    category: str
+    named: Entry | None
+    how: How
 
 
 @dataclass(frozen=True)
@@ -39,20 +60,20 @@ class Resolution:
     word: str
     category: str
     named: Entry | None
-    how: str
+    how: How
     keyword: str
 
 
-def _match(catalog: Catalog, word: str) -> tuple[str, Entry | None, str] | None:
+def match(catalog: Catalog, word: str) -> Match | None:
+    """The word (or, failing it, the word with its last word singular) in the catalog."""
     w = " ".join(word.lower().split())
     for cand in (w, " ".join([*w.split()[:-1], singular(w.split()[-1])])):
         if cand in catalog.names:
             e = catalog.names[cand]
-            how = "name" if cand == e.spec.name.lower() else "alias"
-            return e.spec.category, e, how
+            return Match(e.spec.category, e, "name" if cand == e.spec.name.lower() else "alias")
         if cand in catalog.words:
             cat = catalog.words[cand]
-            return cat, None, "category" if cand == cat else "lexicon"
+            return Match(cat, None, "category" if cand == cat else "lexicon")
     return None
 
 
@@ -72,34 +93,58 @@ def resolve(utterance: str, catalog: Catalog, noun: str | None = None) -> Resolu
     """
     if not isinstance(utterance, str) or not utterance.strip():
         raise LanguageError("the utterance is empty: there is nothing to gesture")
-    phrases = noun_phrases(utterance)
+    phrases = tuple(noun_phrases(utterance))
     if noun is not None:
-        spoken = [w.lower() for w in words_of(utterance)]
-        key = noun.lower().split()
-        if not all(k in spoken or singular(k) in map(singular, spoken) for k in key):
-            raise LanguageError(f"noun '{noun}' is not in the utterance '{utterance}'")
-        found = _match(catalog, noun)
-        if found is None:
-            raise LanguageError(_unknown(noun, catalog))
-        head = singular(key[-1])
-        phrase = next((p for p in phrases if p.head == head), None) or NounPhrase(
-            tuple(noun.split()), head, None, 0, False, None, True
-        )
-        return Resolution(
-            utterance, tuple(phrases), phrase, noun, found[0], found[1], found[2], phrase.words[-1]
-        )
+        return _resolve_noun(utterance, phrases, catalog, noun)
     if not phrases:
         raise NoIconicGesture(
             f"no iconic gesture: {short_repr(utterance)} names no object (no noun)"
         )
     for p in phrases:
         for word in ([p.compound] if p.compound else []) + [p.words[-1]]:
-            found = _match(catalog, word)
+            found = match(catalog, word)
             if found is not None:
-                return Resolution(
-                    utterance, tuple(phrases), p, word, found[0], found[1], found[2], p.words[-1]
-                )
+                return _resolution(utterance, phrases, p, word, found)
     raise LanguageError(_unknown(phrases[0].words[-1], catalog))
+
+
+def _resolve_noun(
+    utterance: str, phrases: tuple[NounPhrase, ...], catalog: Catalog, noun: str
+) -> Resolution:
+    """The resolution of the noun the caller names (it must be spoken)."""
+    spoken = [w.lower() for w in words_of(utterance)]
+    key = noun.lower().split()
+    if not all(k in spoken or singular(k) in map(singular, spoken) for k in key):
+        raise LanguageError(f"noun '{noun}' is not in the utterance '{utterance}'")
+    found = match(catalog, noun)
+    if found is None:
+        raise LanguageError(_unknown(noun, catalog))
+    head = singular(key[-1])
+    phrase = next((p for p in phrases if p.head == head), None) or NounPhrase(
+        words=tuple(noun.split()),
+        head=head,
+        compound=None,
+        start=0,
+        plural=False,
+        count=None,
+        presented=True,
+    )
+    return _resolution(utterance, phrases, phrase, noun, found)
+
+
+def _resolution(
+    utterance: str, phrases: tuple[NounPhrase, ...], phrase: NounPhrase, word: str, found: Match
+) -> Resolution:
+    return Resolution(
+        utterance=utterance,
+        phrases=phrases,
+        phrase=phrase,
+        word=word,
+        category=found.category,
+        named=found.named,
+        how=found.how,
+        keyword=phrase.words[-1],
+    )
 
 
 def _unknown(word: str, catalog: Catalog) -> str:

@@ -1,5 +1,9 @@
-"""Ranking a category's catalog objects by social salience (the seed's four factors)."""
+"""Ranking a category's catalog objects by social salience (the seed's four factors).
 
-from optgesture.front.salience.rank import Choice, Context, rank
+- :mod:`.context`: what is known of the situation (:class:`~.context.Context`), from code or a
+  YAML file; it loads no robot or mesh.
+- :mod:`.factors`: the four factors, each a score in [0, 1].
+- :mod:`.rank`: the candidates' scores, totals and order (:func:`~.rank.rank`).
 
-__all__ = ["Choice", "Context", "rank"]
+Imported by module: this package imports nothing itself, so reading a context stays light.
+"""

@@ -19,6 +19,7 @@ import functools
 
 import numpy as np
 
+from optgesture.front.salience.context import Setting, Strategy
 from optgesture.robot.model import Robot
 from optgesture.robot.reach import arm_reach
 
@@ -31,10 +32,14 @@ TRACED = (0.6,)  # the smallest traced size, in units of the robot's gesture-spa
 
 @functools.lru_cache(maxsize=16)
 def _reach(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
-    return arm_reach(robot)
+    """The arms' shoulders and reach (cached per robot, so read-only)."""
+    shoulders, reach = arm_reach(robot)
+    shoulders.flags.writeable = False
+    reach.flags.writeable = False
+    return shoulders, reach
 
 
-def interaction(representation: str, viewers: int | None, setting: str | None) -> float:
+def interaction(representation: str, viewers: int | None, setting: Setting | None) -> float:
     """Interaction context: 3D forms for audiences and public spaces, outlines up close."""
     if setting == "public" or (viewers is not None and viewers >= 2):
         return 1.0 if representation == "form" else 0.4
@@ -43,7 +48,7 @@ def interaction(representation: str, viewers: int | None, setting: str | None) -
     return 1.0
 
 
-def strategy(is_use: bool, wanted: str | None) -> float:
+def strategy(is_use: bool, wanted: Strategy | None) -> float:
     """Gesture strategy: how well a representation (a shape or a use gesture) fits it."""
     if wanted == "use":
         return 1.0 if is_use else USE_FALLBACK

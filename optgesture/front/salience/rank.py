@@ -2,64 +2,50 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import Annotated, Literal
+from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
-from pydantic import Field
 
-from optgesture.front.catalog.catalog import Entry
+from optgesture.front.catalog.entry import Entry, Kind, Representation
 from optgesture.front.salience import factors
+from optgesture.front.salience.context import FACTORS, Context, Factor
 from optgesture.robot.model import Robot
-
-FACTORS = ("interaction", "strategy", "speech", "kinematic")
 
 
 @dataclass(frozen=True)
-class Context:
-    """What the ranking knows of the situation (all optional).
+class Scores:
+    """One candidate's four factor scores, each in [0, 1] (:mod:`.factors`).
 
     Attributes:
-        viewers: how many people watch.
-        setting: ``public`` or ``one_to_one``.
-        importance: how important the word is, in [0, 1].
-        strategy: ``form`` or ``use``.
-        weights: per factor, its weight (default 1 each).
-        seed: breaks ties among equal scores.
+        interaction: the interaction context's fit (audience, setting).
+        strategy: the gesture strategy's fit (form or use).
+        speech: the speech context's fit (importance -> budget -> complexity cap).
+        kinematic: the kinematic configuration's fit (reach, scale).
 
     """
 
-    viewers: int | None = None
-    setting: str | None = None
-    importance: float | None = None
-    strategy: str | None = None
-    weights: dict[str, float] = field(default_factory=dict)
-    seed: int = 0
+    interaction: float
+    strategy: float
+    speech: float
+    kinematic: float
 
+    def of(self, factor: Factor) -> float:
+        """One factor's score."""
+        return float(getattr(self, factor))
 
-def context_from_file(path) -> Context:
-    """A :class:`Context` from a YAML file (keys as its attributes; errors name file and key).
+    def as_dict(self) -> dict[str, float]:
+        """Factor -> score, in the order of :data:`FACTORS` (JSON-ready)."""
+        return {f: self.of(f) for f in FACTORS}
 
-    Raises:
-        SpecError: unknown keys, bad values, unknown factors in ``weights``.
+    def strongest(self) -> Factor:
+        """The factor that scores highest (the first of equals, in :data:`FACTORS` order)."""
+        return max(FACTORS, key=self.of)
 
-    """
-    from optgesture.spec.load import read_yaml, validate_model
-    from optgesture.spec.schema import _Strict
-
-    class ContextFile(_Strict):
-        viewers: Annotated[int, Field(ge=1)] | None = None
-        setting: Literal["public", "one_to_one"] | None = None
-        importance: Annotated[float, Field(ge=0, le=1)] | None = None
-        strategy: Literal["form", "use"] | None = None
-        weights: dict[
-            Literal["interaction", "strategy", "speech", "kinematic"], Annotated[float, Field(ge=0)]
-        ] = {}
-        seed: Annotated[int, Field(ge=0)] = 0
-
-    data = read_yaml(path)
-    c = validate_model(ContextFile, data, str(path))
-    return Context(c.viewers, c.setting, c.importance, c.strategy, dict(c.weights), c.seed)
+    def weighted(self, context: Context) -> float:
+        """The weighted mean under the context's weights, in [0, 1]."""
+        total_w = sum(context.weight(f) for f in FACTORS) or 1.0
+        return sum(context.weight(f) * self.of(f) for f in FACTORS) / total_w
 
 
 @dataclass(frozen=True)
@@ -69,35 +55,44 @@ class Choice:
     Attributes:
         entry: the catalog object.
         representation: ``form`` (3D), ``outline`` (2D) or ``use`` (mime using it).
-        scores: per factor, its score in [0, 1].
+        scores: its four factor scores.
         total: the weighted mean [0, 1].
 
     """
 
     entry: Entry
-    representation: str
-    scores: dict[str, float]
+    representation: Kind
+    scores: Scores
     total: float
 
 
-def rank(candidates: list[Entry], robot: Robot, context: Context) -> list[Choice]:
+def score(entry: Entry, rep: Representation, robot: Robot, context: Context) -> Scores:
+    """The four factors of one representation of one object."""
+    return Scores(
+        interaction=factors.interaction(rep.kind, context.viewers, context.setting),
+        strategy=factors.strategy(rep.kind == "use", context.strategy),
+        speech=factors.speech(rep.complexity, context.importance),
+        kinematic=factors.kinematic(rep.samples, entry.spec.size, robot),
+    )
+
+
+def rank(candidates: Sequence[Entry], robot: Robot, context: Context) -> list[Choice]:
     """Every (object, representation) of the candidates, best first.
 
     Equal totals (within 1e-9) are ordered by a random permutation seeded by
     ``context.seed``: with no context, a seeded random choice among equals.
+
+    Args:
+        candidates: the catalog objects to rank.
+        robot: the robot that gestures.
+        context: what is known of the situation.
+
     """
-    w = {f: float(context.weights.get(f, 1.0)) for f in FACTORS}
-    total_w = sum(w.values()) or 1.0
     out = []
     for entry in candidates:
-        for rep in [*entry.meshes, *(["use"] if entry.spec.use is not None else [])]:
-            s = {
-                "interaction": factors.interaction(rep, context.viewers, context.setting),
-                "strategy": factors.strategy(rep == "use", context.strategy),
-                "speech": factors.speech(entry.complexity[rep], context.importance),
-                "kinematic": factors.kinematic(entry.samples[rep], entry.spec.size, robot),
-            }
-            out.append(Choice(entry, rep, s, sum(w[f] * s[f] for f in FACTORS) / total_w))
+        for rep in entry.representations:
+            s = score(entry, rep, robot, context)
+            out.append(Choice(entry, rep.kind, s, s.weighted(context)))
     order = np.random.default_rng(context.seed).permutation(len(out))
     tie = {id(c): int(r) for c, r in zip(out, order, strict=True)}
     return sorted(out, key=lambda c: (-round(c.total, 9), tie[id(c)]))

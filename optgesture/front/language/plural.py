@@ -1,18 +1,11 @@
-"""Words: plural to singular, and the bundled lexicon of synonyms and hypernyms.
+"""Plural to singular, for English nouns.
 
-``optgesture/data/catalog/lexicon.yaml`` maps each category to words that name it without
-being an object's name or alias ("sphere", "orb" -> ball). Plurals are reduced by English
-rules with a table of exceptions; both the word and its singular are looked up.
+Plurals are reduced by English rules with a table of exceptions (:data:`IRREGULAR`) and of
+words that end in ``s`` without being plural (:data:`NOT_PLURAL`). The resolver looks up both
+the word and its singular in the catalog.
 """
 
 from __future__ import annotations
-
-import functools
-from pathlib import Path
-
-import yaml
-
-LEXICON = Path(__file__).resolve().parents[2] / "data" / "catalog" / "lexicon.yaml"
 
 IRREGULAR = {
     "dice": "die",
@@ -35,7 +28,15 @@ NOT_PLURAL = {"glass", "bus", "torus", "cactus", "news", "lens", "compass", "bon
 
 
 def singular(word: str) -> str:
-    """The singular of an English noun (lower case in, lower case out)."""
+    """The singular of an English noun.
+
+    Args:
+        word: a noun, singular or plural, any case.
+
+    Returns:
+        Its singular, lower case ("Boxes" -> "box", "dice" -> "die", "glass" -> "glass").
+
+    """
     w = word.lower()
     if w in IRREGULAR:
         return IRREGULAR[w]
@@ -46,10 +47,3 @@ def singular(word: str) -> str:
     if w.endswith(("ches", "shes", "xes", "zes", "sses", "oes")):
         return w[:-2]
     return w[:-1]
-
-
-@functools.lru_cache(maxsize=1)
-def lexicon_words() -> dict[str, str]:
-    """Every lexicon word -> its category."""
-    data = yaml.safe_load(LEXICON.read_text(encoding="utf-8")) or {}
-    return {w.lower(): cat for cat, words in data.items() for w in words}
