@@ -65,7 +65,16 @@ def _cached(paths: tuple[str, ...]) -> Catalog:
 
 
 def build_catalog(paths: Sequence[str | Path]) -> Catalog:
-    """Load and merge catalog files (no cache); see :func:`load_catalog`."""
+    """Load and merge catalog files (no cache); see :func:`load_catalog`.
+
+    Args:
+        paths: the catalog files, in order (:func:`load_catalog` puts :data:`BUNDLED` first).
+
+    Raises:
+        CatalogError: a file is missing or malformed, a name or alias is defined twice, a
+            shape file is missing or unreadable (file and key named).
+
+    """
     entries: list[Entry] = []
     names: dict[str, Entry] = {}
     for path in paths:
@@ -96,6 +105,9 @@ def build_catalog(paths: Sequence[str | Path]) -> Catalog:
 
 def load_catalog(paths: Sequence[str | Path] = ()) -> Catalog:
     """The bundled catalog merged with user catalog files (cached per list of paths).
+
+    Args:
+        paths: user catalog files, merged after the bundled one in order.
 
     Raises:
         CatalogError: a file is missing or malformed, a name or alias is defined twice, a

@@ -12,20 +12,38 @@ import numpy as np
 import shapely
 import trimesh
 from shapely.geometry import Polygon
+from shapely.geometry.base import BaseGeometry
 
 TOLERANCE = 0.02
 CORNERS = 40
 
 
-def front_silhouette(mesh: trimesh.Trimesh) -> shapely.Geometry:
-    """The union of the front-facing triangles projected along x (y, z coordinates)."""
+def front_silhouette(mesh: trimesh.Trimesh) -> BaseGeometry:
+    """The union of the front-facing triangles projected along x (y, z coordinates).
+
+    Args:
+        mesh: the shape (a 2D outline is a slab facing +x).
+
+    Returns:
+        The silhouette seen from +x, a shapely (multi)polygon in the (y, z) plane.
+
+    """
     front = mesh.face_normals[:, 0] > 0
     tris = mesh.vertices[mesh.faces[front]][:, :, 1:]
     return shapely.union_all(shapely.polygons(tris))
 
 
-def complexity(shape: shapely.Geometry) -> float:
-    """The complexity of a 2D shape (see the module docstring)."""
+def complexity(shape: BaseGeometry) -> float:
+    """The complexity of a 2D shape (see the module docstring).
+
+    Args:
+        shape: a shapely geometry (a silhouette).
+
+    Returns:
+        In [0, 1]: half its simplified corners over :data:`CORNERS` (at most 1), half its
+        concavity; 0 for an empty shape.
+
+    """
     if shape.is_empty:
         return 0.0
     minx, miny, maxx, maxy = shape.bounds

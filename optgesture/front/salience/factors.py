@@ -19,6 +19,7 @@ import functools
 
 import numpy as np
 
+from optgesture.front.catalog.entry import Kind
 from optgesture.front.salience.context import Setting, Strategy
 from optgesture.robot.model import Robot
 from optgesture.robot.reach import arm_reach
@@ -39,8 +40,19 @@ def _reach(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
     return shoulders, reach
 
 
-def interaction(representation: str, viewers: int | None, setting: Setting | None) -> float:
-    """Interaction context: 3D forms for audiences and public spaces, outlines up close."""
+def interaction(representation: Kind, viewers: int | None, setting: Setting | None) -> float:
+    """Interaction context: 3D forms for audiences and public spaces, outlines up close.
+
+    Args:
+        representation: ``form``, ``outline`` or ``use``.
+        viewers: how many people watch, or None.
+        setting: ``public``, ``one_to_one`` or None.
+
+    Returns:
+        1 when nothing is known; 1 for forms and 0.4 for the others before an audience or in
+        public; 1 for outlines (and use gestures) and 0.8 for forms one to one.
+
+    """
     if setting == "public" or (viewers is not None and viewers >= 2):
         return 1.0 if representation == "form" else 0.4
     if setting == "one_to_one" or viewers == 1:
@@ -49,7 +61,16 @@ def interaction(representation: str, viewers: int | None, setting: Setting | Non
 
 
 def strategy(is_use: bool, wanted: Strategy | None) -> float:
-    """Gesture strategy: how well a representation (a shape or a use gesture) fits it."""
+    """Gesture strategy: how well a representation (a shape or a use gesture) fits it.
+
+    Args:
+        is_use: the representation is a use gesture (else a shape).
+        wanted: ``form``, ``use`` or None (no strategy: everything fits).
+
+    Returns:
+        1 when it fits, else :data:`USE_FALLBACK` or :data:`FORM_FALLBACK`.
+
+    """
     if wanted == "use":
         return 1.0 if is_use else USE_FALLBACK
     if wanted == "form":
@@ -58,12 +79,29 @@ def strategy(is_use: bool, wanted: Strategy | None) -> float:
 
 
 def budget(importance: float) -> float:
-    """The stroke's time budget for a word of given importance in [0, 1] [s]."""
+    """The stroke's time budget for a word of given importance [s].
+
+    Args:
+        importance: in [0, 1] (clipped).
+
+    Returns:
+        ``1 + 5 importance`` [s].
+
+    """
     return BUDGET_BASE + BUDGET_SPAN * float(np.clip(importance, 0.0, 1.0))
 
 
 def speech(complexity: float, importance: float | None) -> float:
-    """Speech context: the importance's time budget caps the shape's complexity."""
+    """Speech context: the importance's time budget caps the shape's complexity.
+
+    Args:
+        complexity: the representation's complexity, in [0, 1].
+        importance: the word's importance in [0, 1], or None (then 1).
+
+    Returns:
+        1 within the cap ``budget / 6``, else ``cap / complexity``.
+
+    """
     if importance is None:
         return 1.0
     cap = budget(importance) / BUDGET_PER_COMPLEXITY
@@ -99,6 +137,10 @@ def kinematic(samples: np.ndarray, real: float, robot: Robot) -> float:
         samples: (N, 3) surface points of the unit-size shape.
         real: the object's real-world size [m].
         robot: the robot.
+
+    Returns:
+        The fraction of the points within an arm's reach at the traced size, times
+        ``0.5 + 0.5 s`` (``s``: traced over real size, or its inverse, at most 1).
 
     """
     size = traced_size(real, robot)
