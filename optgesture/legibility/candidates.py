@@ -24,6 +24,7 @@ import numpy as np
 import trimesh
 
 from optgesture.errors import OptGestureError, SpecError
+from optgesture.front.catalog.catalog import load_catalog
 from optgesture.shapes import MESH_FORMATS, PRIMITIVES, load_mesh, make_primitive, normalize
 from optgesture.spec import LoadedSpec
 
@@ -73,8 +74,6 @@ class Candidates:
 
 
 def _catalog_shapes() -> list[Candidate]:
-    from optgesture.front.catalog.catalog import load_catalog
-
     out = []
     for e in load_catalog().entries:
         form = e.spec.form
