@@ -32,6 +32,7 @@ import numpy as np
 
 from optgesture.errors import SolveError, UnreachableTargetsError
 from optgesture.spec import LoadedSpec
+from optgesture.verify.names import CheckName
 
 log = logging.getLogger(__name__)
 
@@ -144,11 +145,11 @@ def _apply(
     return dataclasses.replace(loaded, spec=spec), record
 
 
-def classify(failed: list[str]) -> str:
-    """The failure kind of a list of failed check names."""
-    if failed == ["stroke_budget"]:
+def classify(failed: list[CheckName]) -> str:
+    """The failure kind of a list of failed checks: ``budget``, ``effort`` or ``limits``."""
+    if failed == [CheckName.STROKE_BUDGET]:
         return "budget"
-    return "effort" if "effort" in failed else "limits"
+    return "effort" if CheckName.EFFORT in failed else "limits"
 
 
 def with_steps(exc: Exception, steps: list[dict[str, Any]]) -> Exception:

@@ -47,13 +47,18 @@ from optgesture.shapes import Samples
 from optgesture.spec import LoadedSpec, load_spec, spec_from_dict
 from optgesture.stopwatch import recording, stage
 from optgesture.timing import TimedPath
-from optgesture.timing.checks import stroke_interval, timing_checks
 from optgesture.timing.comfort import comfort_metrics, comfort_of
 from optgesture.timing.fit import FitStep, measured, next_fit
 from optgesture.timing.motion import motion_metrics
 from optgesture.timing.phases import Schedule, schedule
 from optgesture.timing.smoothness import trajectory_jerk
-from optgesture.verify import Report, verify_collisions
+from optgesture.verify import (
+    CheckName,
+    Report,
+    stroke_interval,
+    timing_checks,
+    verify_collisions,
+)
 
 log = logging.getLogger(__name__)
 
@@ -210,7 +215,7 @@ def _solve(spec: LoadedSpec | str | Path | Mapping[str, Any], initial: np.ndarra
                     (result, discarded), loaded = last, before
                     _count(discarded, undone)
             failed = [c.name for c in result.report.failures]
-            if result.verified or "keyword_sync" in failed:
+            if result.verified or CheckName.KEYWORD_SYNC in failed:
                 break
             kind = classify(failed)
             fit = None

@@ -22,7 +22,6 @@ from optgesture.optimize.avoid import avoid_collisions
 from optgesture.optimize.sequential import plan_sequential
 from optgesture.optimize.solve import JointPath, optimize
 from optgesture.optimize.transitions import PhaseGuide
-from optgesture.report import Check
 from optgesture.robot.model import Robot
 from optgesture.spec import LoadedSpec
 from optgesture.spec.schema import OptimizationSpec
@@ -31,7 +30,7 @@ from optgesture.timing import TimedPath, retime
 from optgesture.timing.comfort import comfort_of
 from optgesture.timing.human import human_timing
 from optgesture.timing.phases import stopping, with_phases
-from optgesture.verify import Report, verify, verify_collisions
+from optgesture.verify import Check, CheckName, Report, Tolerances, verify, verify_collisions
 
 log = logging.getLogger(__name__)
 
@@ -132,20 +131,20 @@ def solve_with_retries(
                 "iterations": path.stats["iterations"],
                 "warm_start": path.stats.get("warm_start"),
                 "solve_time": path.stats["solve_time"],
-                "failed": [c.name for c in report.failures],
+                "failed": [str(c.name) for c in report.failures],
             }
         )
         failed = {c.name: c for c in report.failures}
         update: dict[str, float] = {}
-        if "effector_distance" in failed:
+        if CheckName.EFFECTOR_DISTANCE in failed:
             update["separation_margin"] = 2 * max(opt.separation_margin, 0.01)
             midpoints = midpoints or attempt == MAX_ATTEMPTS - 1
-        if "position_limits" in failed:
-            overshoot = -failed["position_limits"].value
+        if CheckName.POSITION_LIMITS in failed:
+            overshoot = -failed[CheckName.POSITION_LIMITS].value
             update["limit_margin"] = min(opt.limit_margin + 2 * overshoot + 0.01, 0.5)
         if (
-            "position_tracking" in failed
-            and "collisions" not in failed
+            CheckName.POSITION_TRACKING in failed
+            and CheckName.COLLISIONS not in failed
             and path.stats.get("collision_iterations", 0) > 0
             and opt.collision_distance > MIN_COLLISION_DISTANCE
         ):  # the convex proxies' margin held a target off; the meshes judge the collisions
@@ -214,21 +213,21 @@ def _retime_and_verify(
             interpolation=s.timing.interpolation,
         )
     dmin = s.optimization.hand_distance(robot.config.min_effector_distance)
-    report = verify(
-        robot,
-        timed.times,
-        timed.positions,
-        timed.velocities,
-        timed.accelerations,
-        goals,
-        timed.knot_times[path.knot_of_tuple],
-        position_tol_mm=s.verify.position_mm,
-        orientation_tol_deg=s.verify.orientation_deg,
+    tolerances = Tolerances(
+        position_mm=s.verify.position_mm,
+        orientation_deg=s.verify.orientation_deg,
         min_effector_distance=dmin,
         requested_duration=None if s.timing.phases else s.timing.duration,
         rate=s.verify.rate,
         separation_target=dmin + opt.separation_margin,
-        image_projectors=image.goal_projectors if image is not None and image.weight else None,
+    )
+    report = verify(
+        robot,
+        timed,
+        goals,
+        timed.knot_times[path.knot_of_tuple],
+        tolerances,
+        image.goal_projectors if image is not None and image.weight else None,
     )
     return timed, report
 

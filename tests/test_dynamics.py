@@ -10,8 +10,9 @@ import pytest
 import yaml
 
 from optgesture.robot.config import ROBOTS_DIR
-from optgesture.robot.dynamics import effort_check, gravity_on_motors, joint_torques
+from optgesture.robot.dynamics import gravity_on_motors, joint_torques
 from optgesture.robot.model import load_robot
+from optgesture.verify.dynamics import effort_check
 
 from .utils import random_angles, write_robot_config
 

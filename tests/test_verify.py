@@ -7,7 +7,7 @@ import pytest
 
 import optgesture
 from optgesture.spec import spec_from_dict
-from optgesture.verify import verify
+from optgesture.verify import Tolerances, verify
 
 from .utils import baseline_problem
 
@@ -31,22 +31,29 @@ def dmin_of(r):
 def run(r, times=None, Q=None, V=None, A=None, goals=None, target_times=None, **kw):
     tm = r.timed
     args = {
-        "position_tol_mm": 5.0,
-        "orientation_tol_deg": None,
+        "position_mm": 5.0,
+        "orientation_deg": None,
         "min_effector_distance": dmin_of(r),
         "requested_duration": None,
         "separation_target": dmin_of(r) + r.path.stats["attempts"][-1]["separation_margin"],
     }
-    args.update(kw)
+    renamed = {"position_tol_mm": "position_mm", "orientation_tol_deg": "orientation_deg"}
+    projectors = kw.pop("image_projectors", None)
+    args.update({renamed.get(k, k): v for k, v in kw.items()})
+    samples = dataclasses.replace(
+        tm,
+        times=tm.times if times is None else times,
+        positions=tm.positions if Q is None else Q,
+        velocities=tm.velocities if V is None else V,
+        accelerations=tm.accelerations if A is None else A,
+    )
     return verify(
         r.robot,
-        tm.times if times is None else times,
-        tm.positions if Q is None else Q,
-        tm.velocities if V is None else V,
-        tm.accelerations if A is None else A,
+        samples,
         r.goals if goals is None else goals,
         r.target_times if target_times is None else target_times,
-        **args,
+        Tolerances(**args),
+        projectors,
     )
 
 
@@ -175,3 +182,20 @@ def test_constrained_pair_shares_one_shortfall(base):
     errs = [t for t in rep.targets if t["tuple"] == m]
     assert all(t["position_error_mm"] <= t["tolerance_mm"] for t in errs)
     assert "position_tracking" in failed(rep)
+
+
+def test_check_names_are_one_enum_written_as_plain_strings(base):
+    import json
+
+    from optgesture.verify import Check, CheckName
+
+    rep = run(base)
+    assert all(type(c.name) is CheckName for c in rep.checks)
+    names = [c.name for c in rep.checks]
+    assert [n.value for n in names] == json.loads(json.dumps(names))
+    assert Check("effort", True, 0.0, 1.0, "").name is CheckName.EFFORT  # a spelling coerces
+    with pytest.raises(ValueError, match="effrot"):
+        Check("effrot", True, 0.0, 1.0, "")
+    assert rep.check(CheckName.EFFORT) is not None and rep.failed() == frozenset()
+    late = run(base, requested_duration=base.timed.duration + 0.5)
+    assert late.failed() == {CheckName.DURATION}

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from optgesture.errors import first_line
+from optgesture.verify.limits import LIMIT_RTOL, POSITION_ATOL  # verification's own
 
 HASHED = (
     "verified",
@@ -111,8 +112,6 @@ def limit_failures(
         ``velocity_limits``, where the URDF gives a positive finite limit), worst first.
 
     """
-    from optgesture.verify import LIMIT_RTOL, POSITION_ATOL  # verification's own tolerances
-
     missing = [n for n in names if not model.existJointName(n)]
     if missing:
         return [Failure("joints", f"joints {missing} are not in the URDF")]

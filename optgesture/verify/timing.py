@@ -1,6 +1,6 @@
 """Timing checks of a scheduled gesture: the stroke's duration, its budget, the keyword sync.
 
-Part of the verification: each is a :class:`optgesture.report.Check`, and a failed one keeps
+Part of the verification: each is a :class:`~optgesture.verify.report.Check`, and a failed one keeps
 the gesture from being presented as a success.
 """
 
@@ -8,10 +8,11 @@ from __future__ import annotations
 
 import numpy as np
 
-from optgesture.report import Check
 from optgesture.spec.schema import TimingSpec
 from optgesture.timing.phases import SYNC_TOLERANCE, Schedule
 from optgesture.timing.retime import TimedPath
+from optgesture.verify.names import CheckName
+from optgesture.verify.report import Check
 
 
 def stroke_interval(timed: TimedPath, knot_of_tuple: np.ndarray) -> tuple[float, float]:
@@ -37,7 +38,7 @@ def timing_checks(
     if s.phases and s.duration is not None:
         out.append(
             Check(
-                "stroke_duration",
+                CheckName.STROKE_DURATION,
                 abs(length - s.duration) <= 1e-6,
                 length,
                 s.duration,
@@ -50,7 +51,7 @@ def timing_checks(
         verb = "within" if fits else "exceeds"
         out.append(
             Check(
-                "stroke_budget",
+                CheckName.STROKE_BUDGET,
                 fits,
                 length,
                 plan.budget,
@@ -64,7 +65,7 @@ def timing_checks(
         word = plan.speech.words[plan.speech.keyword].text
         out.append(
             Check(
-                "keyword_sync",
+                CheckName.KEYWORD_SYNC,
                 gap <= SYNC_TOLERANCE,
                 gap,
                 SYNC_TOLERANCE,

@@ -5,13 +5,16 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from optgesture.verify.names import CheckName
+
 
 @dataclass(frozen=True)
 class Check:
     """One verification check.
 
     Attributes:
-        name: check name (``velocity_limits``).
+        name: which check (:class:`CheckName`; compares equal to its value,
+            ``"velocity_limits"``).
         passed: whether it passed.
         value: the measured worst value.
         limit: the threshold it was compared against.
@@ -19,11 +22,15 @@ class Check:
 
     """
 
-    name: str
+    name: CheckName
     passed: bool
     value: float
     limit: float
     detail: str
+
+    def __post_init__(self) -> None:
+        # a plain string is taken for the name it spells; one that names no check raises
+        object.__setattr__(self, "name", CheckName(self.name))
 
 
 @dataclass(frozen=True)
@@ -51,6 +58,14 @@ class Report:
     def failures(self) -> list[Check]:
         """The checks that failed."""
         return [c for c in self.checks if not c.passed]
+
+    def failed(self) -> frozenset[CheckName]:
+        """The names of the checks that failed."""
+        return frozenset(c.name for c in self.checks if not c.passed)
+
+    def check(self, name: CheckName) -> Check | None:
+        """The check of that name, or None if it was not run."""
+        return next((c for c in self.checks if c.name == name), None)
 
     def summary(self) -> str:
         """One line per failed check, or ``verified``."""
