@@ -53,7 +53,8 @@ import yaml  # noqa: E402
 import optgesture  # noqa: E402
 from optgesture.depiction.choose import choose  # noqa: E402
 from optgesture.errors import OptGestureError  # noqa: E402
-from optgesture.prepare import place_object, resolve_robot, scene_of  # noqa: E402
+from optgesture.pipeline.drawing import canvas_of  # noqa: E402
+from optgesture.pipeline.objects import place_object, resolve_robot  # noqa: E402
 from optgesture.spec import load_spec, spec_from_dict  # noqa: E402
 
 SHARED = Path("/work/shared/objects")
@@ -98,7 +99,7 @@ def _applies(technique: str, loaded: Any, round_: bool) -> bool:
         return True
     try:
         robot = resolve_robot(loaded)
-        return choose(scene_of(loaded, place_object(loaded, robot), robot))[0] == "enclose"
+        return choose(canvas_of(loaded, place_object(loaded, robot), robot))[0] == "enclose"
     except OptGestureError:
         return True  # measured: its row shows the error
 

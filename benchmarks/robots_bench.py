@@ -55,7 +55,7 @@ SOFTBANK = ("pepper", "nao")
 
 #: the modules that look ``optimize`` up by name (every Ipopt call goes through one of them)
 OPTIMIZE_CALLERS = (
-    "optgesture.retries",
+    "optgesture.pipeline.retries",
     "optgesture.optimize.avoid",
     "optgesture.optimize.sequential",
 )

@@ -50,13 +50,13 @@ from optgesture.errors import OptGestureError, SolveError  # noqa: E402
 from optgesture.optimize.ik import solve_ik  # noqa: E402
 from optgesture.optimize.solve import optimize  # noqa: E402
 from optgesture.pipeline import (  # noqa: E402
-    load_spec,
     make_goals,
     place_object,
     resolve_robot,
     sample_object,
     solve,
 )
+from optgesture.spec import load_spec  # noqa: E402
 from optgesture.timing.retime import retime  # noqa: E402
 
 SPEC = ROOT / "problems" / "pr2_ball.yaml"
@@ -343,34 +343,39 @@ STAGES = {
 def instrumented_pipeline(times: dict[str, float], calls: dict[str, int]):
     """Time the stages inside ``optgesture.solve()``, in its own sequence and retries.
 
-    Wraps the names ``optgesture.pipeline`` looks its stages up by (module globals, restored on
-    exit) with timers that add to ``times[stage]`` and count ``calls[name]``. Nothing is copied
-    from the pipeline, so the split follows it when its retry logic changes. The wrappers cost
-    about a microsecond per call. A stage that the module no longer has is left out.
+    Wraps the names the pipeline's modules look their stages up by (module globals, restored
+    on exit) with timers that add to ``times[stage]`` and count ``calls[name]``. Nothing is
+    copied from the pipeline, so the split follows it when its retry logic changes. The
+    wrappers cost about a microsecond per call. A stage that no module has is left out.
     """
-    import optgesture.pipeline as pl
+    import importlib
 
-    saved: dict[str, Any] = {}
-    for name, stage in STAGES.items():
-        fn = getattr(pl, name, None)
-        if not callable(fn):
-            continue
-        saved[name] = fn
+    modules = [
+        importlib.import_module(f"optgesture.pipeline.{m}")
+        for m in ("solve", "scene", "once", "retries")
+    ]
+    saved: list[tuple[Any, str, Any]] = []
+    for module in modules:
+        for name, stage in STAGES.items():
+            fn = getattr(module, name, None)
+            if not callable(fn):
+                continue
+            saved.append((module, name, fn))
 
-        def wrapper(*a, _fn=fn, _stage=stage, _name=name, **k):
-            t0 = time.perf_counter()
-            try:
-                return _fn(*a, **k)
-            finally:
-                times[_stage] = times.get(_stage, 0.0) + time.perf_counter() - t0
-                calls[_name] = calls.get(_name, 0) + 1
+            def wrapper(*a, _fn=fn, _stage=stage, _name=name, **k):
+                t0 = time.perf_counter()
+                try:
+                    return _fn(*a, **k)
+                finally:
+                    times[_stage] = times.get(_stage, 0.0) + time.perf_counter() - t0
+                    calls[_name] = calls.get(_name, 0) + 1
 
-        setattr(pl, name, wrapper)
+            setattr(module, name, wrapper)
     try:
         yield
     finally:
-        for name, fn in saved.items():
-            setattr(pl, name, fn)
+        for module, name, fn in saved:
+            setattr(module, name, fn)
 
 
 def staged_solve(spec_path: Path) -> dict:

@@ -124,7 +124,7 @@ def test_export_round_trip_through_cli(traj, tmp_path):
 
 def test_retiming_failure_is_a_failed_solve(monkeypatch, tmp_path):
     """A valid problem whose retiming fails exits 1 (failed), not 2 (bad input)."""
-    import optgesture.retries as retries
+    import optgesture.pipeline.retries as retries
     from optgesture.errors import RetimingError
 
     def boom(*args, **kwargs):

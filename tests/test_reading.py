@@ -15,7 +15,7 @@ from optgesture.legibility.candidates import Candidate, Candidates, shape_candid
 from optgesture.legibility.reading import reading_metrics, viewer_reading
 from optgesture.legibility.recognize import identify
 from optgesture.legibility.viewers import make_audience
-from optgesture.prepare import place_object, resolve_robot
+from optgesture.pipeline.objects import place_object, resolve_robot
 from optgesture.shapes import PRIMITIVES, make_primitive, normalize
 from optgesture.spec import load_spec, spec_from_dict
 from optgesture.spec.load import read_yaml

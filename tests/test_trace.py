@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from optgesture.depiction import DepictionError, Scene, trace
+from optgesture.depiction import Canvas, DepictionError, trace
 from optgesture.depiction.assign import split_knots
 from optgesture.shapes import make_primitive, normalize
 
@@ -24,9 +24,9 @@ def _mesh(name: str, size: float = 0.30, rotation=None, **params):
     return mesh
 
 
-def _scene(mesh, hands: int = 2, knots: int = 16, separation: float = SEPARATION) -> Scene:
+def _scene(mesh, hands: int = 2, knots: int = 16, separation: float = SEPARATION) -> Canvas:
     sides = np.array([0.2, -0.2])[:hands]  # the first hand on +y (the robot's left)
-    return Scene(mesh, VIEW, np.array([0.0, 0.0, 1.0]), sides, np.array([0, 1.0, 0]), 0.0,
+    return Canvas(mesh, VIEW, np.array([0.0, 0.0, 1.0]), sides, np.array([0, 1.0, 0]), 0.0,
                  separation, knots)  # fmt: skip
 
 
@@ -190,11 +190,12 @@ def test_box_outline_knots_land_on_its_corners(hands):
 
 def test_the_samples_say_which_technique_auto_chose_and_why(tmp_path):
     from optgesture import pipeline
+    from optgesture.spec import load_spec
 
     from .utils import PROBLEMS, write_yaml
 
     text = (PROBLEMS / "pr2_ball.yaml").read_text(encoding="utf-8")
-    loaded = pipeline.load_spec(write_yaml(tmp_path, text + "depiction: {technique: auto}\n"))
+    loaded = load_spec(write_yaml(tmp_path, text + "depiction: {technique: auto}\n"))
     robot = pipeline.resolve_robot(loaded)
     samples = pipeline.sample_object(loaded, pipeline.place_object(loaded, robot), robot)
     assert samples.depiction.startswith("trace: auto: 300 x 300 mm seen")

@@ -100,8 +100,8 @@ def test_pr2_box_close_traced_keeps_the_forearms_off_the_base(tmp_path):
 def test_a_trajectory_with_corner_stops_is_checked_for_collisions_once(tmp_path, monkeypatch):
     """The corner stops' own collision check (to time without them if they collide) is the
     one the result reports: the mesh check is not run a second time on the same samples."""
-    import optgesture.pipeline as pipeline
-    import optgesture.retries as retries
+    import optgesture.pipeline.once as once
+    import optgesture.pipeline.retries as retries
 
     seen = []
     original = retries.verify_collisions
@@ -111,7 +111,7 @@ def test_a_trajectory_with_corner_stops_is_checked_for_collisions_once(tmp_path,
         return original(robot, times, positions, *args, **kwargs)
 
     monkeypatch.setattr(retries, "verify_collisions", counted)
-    monkeypatch.setattr(pipeline, "verify_collisions", counted)
+    monkeypatch.setattr(once, "verify_collisions", counted)
     result, doc = _traced(tmp_path, "pr2_box_outline")
     assert result.samples.stops and doc["verified"]
     assert len(seen) == 1 and seen[0] == len(doc["times"])

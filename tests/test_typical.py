@@ -12,7 +12,7 @@ from optgesture.legibility.recognize import cloud, greedy_distance, identify, te
 from optgesture.legibility.stages import audience_of, orient_object
 from optgesture.legibility.viewers import Viewer, camera
 from optgesture.legibility.viewpoint import best_view
-from optgesture.prepare import place_object, resolve_robot
+from optgesture.pipeline.objects import place_object, resolve_robot
 from optgesture.shapes import PRIMITIVES, make_primitive, normalize
 from optgesture.spec import spec_from_dict
 

@@ -44,7 +44,9 @@ def collect(specs: list[str], limit: int | None = DEFAULT_LIMIT) -> list[Job]:
             mesh that does not exist.
 
     """
-    from optgesture.prepare import check_files  # the pipeline's stages: imported when needed
+    from optgesture.pipeline.objects import (
+        check_files,  # the pipeline's stages: imported when needed
+    )
 
     if not specs:
         raise SweepError("<batch>", "", "no spec given")

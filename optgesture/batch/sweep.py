@@ -195,7 +195,9 @@ def expand_sweep(path: Path, data: dict[str, Any], limit: int | None = None) -> 
             raise SweepError(
                 source, "sweep.grid", f"expands to {total} problems, more than {where} = {lim}"
             )
-    from optgesture.prepare import check_files  # the pipeline's stages: imported when needed
+    from optgesture.pipeline.objects import (
+        check_files,  # the pipeline's stages: imported when needed
+    )
 
     prefix = str(block.get("name") or base.get("name") or Path(base_source).stem)
     if "{" in str(block.get("name") or ""):

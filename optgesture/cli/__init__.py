@@ -161,7 +161,7 @@ def _motion_line(m: dict) -> str:
 
 
 def _print_result(result) -> None:  # noqa: ANN001 - Result, imported lazily
-    from optgesture.degrade import short_value
+    from optgesture.pipeline.degrade import short_value
 
     st, tm, m = result.path.stats, result.timed, result.report.metrics
     table = Table(title=f"{result.loaded.name} ({result.robot.name})", show_header=False)
@@ -236,16 +236,11 @@ def _print_result(result) -> None:  # noqa: ANN001 - Result, imported lazily
 
 
 def _check_problem(loaded):  # noqa: ANN001, ANN202 - a LoadedSpec; pipeline types, lazily
-    """What ``validate`` checks of one problem; its robot, object, samples and goals."""
-    from optgesture import pipeline
+    """What ``validate`` checks of one problem: the scene ``solve`` would start from."""
+    from optgesture.pipeline.scene import prepare_scene
 
-    pipeline.speech_of(loaded)
-    robot = pipeline.resolve_robot(loaded)
-    obj = pipeline.place_object(loaded, robot)
-    samples = pipeline.sample_object(loaded, obj, robot)
-    if loaded.spec.object.keyframes is None:
-        pipeline.shape_candidates(loaded, obj)  # checks legibility.distractors
-    return robot, obj, samples, pipeline.make_goals(loaded, robot, obj, samples)
+    scene = prepare_scene(loaded)
+    return scene.robot, scene.obj, scene.samples, scene.goals
 
 
 @app.command()

@@ -1,6 +1,6 @@
 """Depiction techniques: how the hands show an object (trace its outline, enclose its size).
 
-Each technique maps a :class:`Scene` (object mesh, viewer, hands, separation) to
+Each technique maps a :class:`Canvas` (object mesh, viewer, hands, separation) to
 :class:`Strokes`: per hand, ordered strokes sampled by arc length, whose knots are the
 hands' simultaneous targets. ``points`` and ``outline`` (the samplers of
 :mod:`optgesture.shapes`) are not strokes and are not here.
@@ -11,7 +11,7 @@ from .base import Technique
 from .choose import auto, choose
 from .enclose import enclose
 from .mold import mold
-from .strokes import DepictionError, Scene, Stroke, Strokes
+from .strokes import Canvas, DepictionError, Stroke, Strokes
 from .trace import trace
 
 #: The techniques that draw strokes, by spec name (``depiction.technique``).
@@ -26,7 +26,7 @@ __all__ = [
     "ASSIGNMENTS",
     "STROKE_TECHNIQUES",
     "DepictionError",
-    "Scene",
+    "Canvas",
     "Stroke",
     "Strokes",
     "Technique",

@@ -21,7 +21,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from .contours import Contour
-from .strokes import DepictionError, Scene, Stroke, resample_stroke
+from .strokes import Canvas, DepictionError, Stroke, resample_stroke
 
 #: How far the idle hand holds outside the object's outline, at least [m].
 CLEAR = 0.02
@@ -31,7 +31,7 @@ STEP = 0.0025
 RING = 180
 
 
-def in_plane(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
+def in_plane(scene: Canvas) -> tuple[np.ndarray, np.ndarray]:
     """Unit lateral and up directions in the silhouette plane (lateral towards the first hand)."""
     view = scene.view / np.linalg.norm(scene.view)
     up = scene.up - (scene.up @ view) * view
@@ -43,7 +43,7 @@ def in_plane(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
 def hold_point(
     outline: Contour,
     drawn: np.ndarray,
-    scene: Scene,
+    scene: Canvas,
     sign: float,
     slack: float,
     way_in: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None,
@@ -103,7 +103,7 @@ def hold_point(
 def pieces(
     contour: Contour,
     halves: list[tuple[np.ndarray, np.ndarray]],
-    scene: Scene,
+    scene: Canvas,
     ends: list[np.ndarray] | None,
 ) -> list[tuple[np.ndarray, np.ndarray, int]]:
     """What each hand draws of a contour, in order: polyline, normals and the hand (index).
@@ -136,7 +136,7 @@ def pieces(
 def alternate(
     outline: Contour,
     parts: list[tuple[np.ndarray, np.ndarray, int]],
-    scene: Scene,
+    scene: Canvas,
     knots: list[int],
     ends: list[np.ndarray] | None,
     slack: float,

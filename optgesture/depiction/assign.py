@@ -28,7 +28,7 @@ import numpy as np
 
 from .alternate import alternate, in_plane, pieces
 from .contours import Contour
-from .strokes import DepictionError, Scene, Stroke, cut, resample_stroke
+from .strokes import Canvas, DepictionError, Stroke, cut, resample_stroke
 
 ASSIGNMENTS = ("auto", "rotate", "mirror", "alternate")
 #: ``auto`` refuses mirror strokes that leave more than this share of a contour undrawn.
@@ -63,7 +63,7 @@ def split_knots(total: int, lengths: list[float], least: int = 2) -> list[int]:
     return [int(k) + least for k in knots]
 
 
-def _split(contour: Contour, scene: Scene) -> tuple[int, int]:
+def _split(contour: Contour, scene: Canvas) -> tuple[int, int]:
     """Indices of the contour's top and bottom split points (on the sagittal plane if crossed)."""
     p = contour.points
     up = scene.up - (scene.up @ scene.view) * scene.view
@@ -84,7 +84,7 @@ def _walk(contour: Contour, start: int, stop: int) -> tuple[np.ndarray, np.ndarr
     return contour.points[index], contour.normals[index]
 
 
-def _halves(contour: Contour, scene: Scene) -> list[tuple[np.ndarray, np.ndarray]]:
+def _halves(contour: Contour, scene: Canvas) -> list[tuple[np.ndarray, np.ndarray]]:
     """The two halves, top to bottom and bottom to top; the first on the first hand's side."""
     top, bottom = _split(contour, scene)
     down, up = _walk(contour, top, bottom), _walk(contour, bottom, top)
@@ -115,7 +115,7 @@ def _trim_mirror(
 
 
 def assign(
-    items: list[Contour], scene: Scene, how: str
+    items: list[Contour], scene: Canvas, how: str
 ) -> tuple[tuple[tuple[Stroke, ...], ...], str]:
     """Each hand's strokes over the contours (in order), and the assignment used.
 
@@ -159,7 +159,7 @@ def assign(
     raise DepictionError(f"no stroke assignment keeps the hands apart ({names}): {why}")
 
 
-def _auto_way(contour: Contour, scene: Scene) -> str:
+def _auto_way(contour: Contour, scene: Canvas) -> str:
     """``auto``'s choice for one contour (see the module's docstring)."""
     side, _ = in_plane(scene)
     if contour.hole and np.ptp(contour.points @ side) < HOLE_HANDS * scene.separation:
@@ -182,7 +182,7 @@ def _auto_way(contour: Contour, scene: Scene) -> str:
 
 
 def _pair(
-    contour: Contour, scene: Scene, way: str
+    contour: Contour, scene: Canvas, way: str
 ) -> tuple[tuple[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]:
     """The two halves (first hand's side, other), oriented (and trimmed) for rotate or mirror."""
     a, b = _halves(contour, scene)  # a: the first hand's side, top -> bottom or bottom -> top
@@ -195,7 +195,7 @@ def _pair(
 
 
 def _assign_two(
-    items: list[Contour], scene: Scene, ways: list[str]
+    items: list[Contour], scene: Canvas, ways: list[str]
 ) -> tuple[tuple[Stroke, ...], tuple[Stroke, ...]]:
     """Two hands' strokes, one way per contour, checked against the separation."""
     for way in ways:

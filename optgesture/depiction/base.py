@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Protocol
 
-from .strokes import Scene, Strokes
+from .strokes import Canvas, Strokes
 
 
 class Technique(Protocol):
@@ -14,6 +14,6 @@ class Technique(Protocol):
     ``alternate``); a technique that places the hands itself ignores it.
     """
 
-    def __call__(self, scene: Scene, hands: str = "auto") -> Strokes:
+    def __call__(self, scene: Canvas, hands: str = "auto") -> Strokes:
         """The strokes that depict the object (see :class:`Strokes`)."""
         ...

@@ -20,7 +20,7 @@ from optgesture.shapes.sampling import view_basis
 from .assign import assign, together
 from .contours import Contour, contours
 from .enclose import enclose
-from .strokes import DepictionError, Scene, Strokes
+from .strokes import Canvas, DepictionError, Strokes
 from .trace import trace
 
 #: Trace when the hands draw at least this share of the contours' length.
@@ -30,7 +30,7 @@ TRACE_COVERS = 0.9
 TRACE_WIDER = 2.0
 
 
-def _shape(scene: Scene, outer: Contour) -> tuple[str, float]:
+def _shape(scene: Canvas, outer: Contour) -> tuple[str, float]:
     """The silhouette's size as seen, and its depth, in a few words; and its width [m]."""
     side, up, _ = view_basis(scene.view, scene.up)
     p = outer.points
@@ -40,7 +40,7 @@ def _shape(scene: Scene, outer: Contour) -> tuple[str, float]:
     return text, width
 
 
-def together_share(scene: Scene, hands: str = "auto", outer: Contour | None = None) -> float:
+def together_share(scene: Canvas, hands: str = "auto", outer: Contour | None = None) -> float:
     """The share of the outer contour the hands draw at the same time (0..1; 0: they cannot).
 
     ``alternate`` (one hand after the other) closes any contour, so it is what the hands draw
@@ -58,7 +58,7 @@ def together_share(scene: Scene, hands: str = "auto", outer: Contour | None = No
     return min(1.0, best)
 
 
-def decide(scene: Scene, hands: str = "auto") -> tuple[Strokes, str]:
+def decide(scene: Canvas, hands: str = "auto") -> tuple[Strokes, str]:
     """The chosen technique's strokes and why, in a few words.
 
     Raises:
@@ -89,13 +89,13 @@ def decide(scene: Scene, hands: str = "auto") -> tuple[Strokes, str]:
     )
 
 
-def choose(scene: Scene, hands: str = "auto") -> tuple[str, str]:
+def choose(scene: Canvas, hands: str = "auto") -> tuple[str, str]:
     """The technique for this scene (``trace`` or ``enclose``) and why, in a few words."""
     strokes, why = decide(scene, hands)
     return strokes.technique, why
 
 
-def auto(scene: Scene, hands: str = "auto") -> Strokes:
+def auto(scene: Canvas, hands: str = "auto") -> Strokes:
     """The strokes of the chosen technique; their ``reason`` says which and why."""
     strokes, why = decide(scene, hands)
     return Strokes(

@@ -9,7 +9,7 @@ import numpy as np
 from optgesture.errors import MeshError
 from optgesture.shapes.sampling import along_polyline, silhouette, view_basis
 
-from .strokes import DepictionError, Scene, corners
+from .strokes import Canvas, DepictionError, corners
 
 #: A hole smaller than this share of the outer ring's area is noise, not identity (a torus's
 #: opening is 39% of its disc; a mesh's hairline gap well under 1%).
@@ -40,7 +40,7 @@ class Contour:
         return float(np.linalg.norm(np.diff(closed, axis=0), axis=1).sum())
 
 
-def contours(scene: Scene) -> list[Contour]:
+def contours(scene: Canvas) -> list[Contour]:
     """The silhouette's outer contour, then its holes (largest first), as the viewer sees them.
 
     Raises:

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from .contours import Contour, contours
-from .strokes import DepictionError, Scene, Stroke, Strokes, resample_stroke
+from .strokes import Canvas, DepictionError, Stroke, Strokes, resample_stroke
 
 #: Half the height of each hand's stroke along the side, as a share of the silhouette height.
 REACH = 0.2
@@ -21,7 +21,7 @@ WIDEST = 0.01
 ROWS = 40
 
 
-def axes(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
+def axes(scene: Canvas) -> tuple[np.ndarray, np.ndarray]:
     """The silhouette plane's lateral axis (towards the first hand's side) and its up axis."""
     side = scene.lateral - (scene.lateral @ scene.view) * scene.view
     if np.linalg.norm(side) < 1e-6:
@@ -34,7 +34,7 @@ def axes(scene: Scene) -> tuple[np.ndarray, np.ndarray]:
     return side, up if up @ scene.up >= 0 else -up
 
 
-def enclose(scene: Scene, hands: str = "auto", *, seen: list[Contour] | None = None) -> Strokes:
+def enclose(scene: Canvas, hands: str = "auto", *, seen: list[Contour] | None = None) -> Strokes:
     """Both hands at the sides of the silhouette's widest point, palms facing each other.
 
     Args:

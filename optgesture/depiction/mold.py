@@ -16,10 +16,10 @@ import numpy as np
 from .assign import _assign_two, _closest, _trim_mirror, split_knots
 from .contours import contours
 from .enclose import axes
-from .strokes import DepictionError, Scene, Strokes, resample_stroke
+from .strokes import Canvas, DepictionError, Strokes, resample_stroke
 
 
-def _front_section(scene: Scene) -> tuple[tuple[np.ndarray, np.ndarray], ...]:
+def _front_section(scene: Canvas) -> tuple[tuple[np.ndarray, np.ndarray], ...]:
     """The front half of the horizontal section, as two quarters from the sides inwards."""
     side, up = axes(scene)
     section = scene.mesh.section(plane_origin=np.zeros(3), plane_normal=up)
@@ -44,7 +44,7 @@ def _front_section(scene: Scene) -> tuple[tuple[np.ndarray, np.ndarray], ...]:
     return tuple(quarters)
 
 
-def mold(scene: Scene, hands: str = "auto") -> Strokes:
+def mold(scene: Canvas, hands: str = "auto") -> Strokes:
     """The rim, then the front of the horizontal cross-section, palms on the surface.
 
     Args:

@@ -16,7 +16,7 @@ class DepictionError(OptGestureError):
 
 
 @dataclass(frozen=True)
-class Scene:
+class Canvas:
     """What a technique draws from: the object, the viewer and the hands, in the object frame.
 
     Attributes:

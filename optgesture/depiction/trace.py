@@ -10,10 +10,10 @@ from __future__ import annotations
 
 from .assign import assign
 from .contours import Contour, contours
-from .strokes import Scene, Strokes
+from .strokes import Canvas, Strokes
 
 
-def trace(scene: Scene, hands: str = "auto", *, seen: list[Contour] | None = None) -> Strokes:
+def trace(scene: Canvas, hands: str = "auto", *, seen: list[Contour] | None = None) -> Strokes:
     """The silhouette's contours, traced by the hands.
 
     Args:

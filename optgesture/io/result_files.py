@@ -28,7 +28,7 @@ from typing import TYPE_CHECKING
 from optgesture.io.trajectory import write_trajectory
 
 if TYPE_CHECKING:
-    from optgesture.pipeline import Result
+    from optgesture.pipeline.result import Result
 
 log = logging.getLogger(__name__)
 

@@ -70,7 +70,7 @@ from optgesture.io.migrate import migrate
 from optgesture.io.provenance import FILE_KEY, robot_block
 
 if TYPE_CHECKING:
-    from optgesture.pipeline import Result
+    from optgesture.pipeline.result import Result
 
 FORMAT = "optgesture.trajectory"
 VERSION = 2

@@ -28,7 +28,7 @@ from optgesture.shapes import MESH_FORMATS, PRIMITIVES, load_mesh, make_primitiv
 from optgesture.spec import LoadedSpec
 
 if TYPE_CHECKING:
-    from optgesture.prepare import PlacedObject
+    from optgesture.shapes.placed import PlacedObject
 
 __all__ = ["Candidate", "Candidates", "shape_candidates"]
 

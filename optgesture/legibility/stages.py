@@ -23,7 +23,7 @@ from optgesture.robot.model import Robot
 from optgesture.spec import LoadedSpec
 
 if TYPE_CHECKING:
-    from optgesture.prepare import PlacedObject
+    from optgesture.shapes.placed import PlacedObject
 
 __all__ = ["audience_of", "orient_object", "resolve_view", "view_direction"]
 

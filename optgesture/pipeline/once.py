@@ -1,0 +1,253 @@
+"""One solve of one spec: the scene, the optimizer's terms, retries, then the figures.
+
+No degradation here (:mod:`optgesture.pipeline.solve` owns that): the scene is prepared
+(:func:`~optgesture.pipeline.scene.prepare_scene`), the optimizer's extra terms are made from
+it (:func:`optimizer_terms`), the path is solved, retimed and verified
+(:func:`~optgesture.pipeline.retries.solve_with_retries`), and the schedule, the timing and
+collision checks and the comfort, legibility and motion figures complete the report
+(:func:`finish`).
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from optgesture.legibility.cost import ImageTerm, image_term
+from optgesture.legibility.fidelity import keyframe_path, shape_points
+from optgesture.legibility.metrics import legibility_metrics
+from optgesture.legibility.occlusion import sight_rows
+from optgesture.legibility.stages import view_direction
+from optgesture.legibility.typical import Typical
+from optgesture.optimize.solve import JointPath, knot_layout
+from optgesture.optimize.transitions import PhaseGuide, phase_guide
+from optgesture.pipeline.result import Result
+from optgesture.pipeline.retries import Collisions, solve_with_retries
+from optgesture.pipeline.scene import Scene, prepare_scene
+from optgesture.spec import LoadedSpec
+from optgesture.stopwatch import stage
+from optgesture.timing import TimedPath
+from optgesture.timing.comfort import comfort_metrics, comfort_of
+from optgesture.timing.motion import motion_metrics
+from optgesture.timing.phases import schedule
+from optgesture.timing.smoothness import trajectory_jerk
+from optgesture.verify import Report, stroke_interval, timing_checks, verify_collisions
+
+log = logging.getLogger(__name__)
+
+#: The hands' lines of sight at some knots: their rows and the worst clearance [m].
+Sight = Callable[[np.ndarray], tuple[dict, float]]
+
+
+@dataclass(frozen=True)
+class Terms:
+    """What the optimizer gets beyond the goals, made from the scene.
+
+    Attributes:
+        knots: the path's knots, phases included.
+        comfort: the comfort fractions of the velocity and acceleration limits [-].
+        drawn: (M, n) whether each hand draws at each tuple.
+        step: (nv,) the largest joint step between stroke knots [rad] (a duration's), or None.
+        image: the image-plane (legibility) cost, or None.
+        sight: the lines-of-sight rows (``legibility.visibility``), or None.
+        guide: the phases' guide path, or None.
+
+    """
+
+    knots: int
+    comfort: tuple[float, float]
+    drawn: np.ndarray
+    step: np.ndarray | None
+    image: ImageTerm | None
+    sight: Sight | None
+    guide: PhaseGuide | None
+
+
+def optimizer_terms(scene: Scene) -> Terms:
+    """The optimizer's terms for a prepared scene (see :class:`Terms`)."""
+    s, robot, goals = scene.loaded.spec, scene.robot, scene.goals
+    K = s.optimization.knots or goals.n_tuples  # the stroke's
+    comfort = comfort_of(s.timing, robot.config.comfort)
+    drawn = scene.samples.drawn(goals.indices)  # whether each hand draws at each tuple
+    step = None
+    if s.timing.duration is not None:
+        step = robot.velocity_limits * comfort[0] * s.timing.duration / max(K - 1, 1)
+    K_all, _, kt = knot_layout(s.optimization, goals.n_tuples, s.timing.phases)
+    image = None
+    leg = s.legibility
+    if leg.weight > 0 or leg.chord_weight > 0:
+        image = image_term(
+            scene.audience,
+            goals.positions,
+            np.array(kt),
+            K_all,
+            leg.weight * s.optimization.weights.position,
+            leg.chord_weight,
+            depth_only=True,
+        )
+    sight = None
+    if leg.visibility:  # keep the hands' lines of sight clear at the stroke's knots
+        stroke_knots = np.arange(kt[0], kt[-1] + 1)
+
+        def sight(X: np.ndarray) -> tuple[dict, float]:
+            rows, worst, _ = sight_rows(robot, scene.audience, X, stroke_knots)
+            return rows, worst
+
+    guide = None
+    if s.timing.phases and s.optimization.phase_knots and s.optimization.weights.phase_path:
+        obj = scene.obj
+        guide = phase_guide(
+            robot.effector_positions(robot.rest[None])[0],
+            goals.positions,
+            None if s.object.keyframes is not None else obj.mesh,
+            obj.T_base_object,
+            view_direction(scene.loaded, robot, obj),
+            s.optimization.phase_knots,
+            s.optimization.weights.phase_path,
+        )
+    return Terms(K_all, comfort, drawn, step, image, sight, guide)
+
+
+def solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result:
+    """One solve of one spec: every stage, verification included (no degradation).
+
+    Args:
+        loaded: the spec.
+        initial: (K, nv) the knots to start from [rad]; ignored (logged) when the knots'
+            shape differs.
+
+    """
+    with stage("prepare"):
+        scene = prepare_scene(loaded)
+        terms = optimizer_terms(scene)
+    robot = scene.robot
+    if initial is not None and np.shape(initial) != (terms.knots, robot.nv):
+        log.info(
+            "%s: the initial guess is %s, not (%d, %d); not used",
+            scene.loaded.name,
+            np.shape(initial),
+            terms.knots,
+            robot.nv,
+        )
+        initial = None
+    path, timed, report, checked = solve_with_retries(
+        scene.loaded,
+        robot,
+        scene.goals,
+        terms.step,
+        terms.image,
+        terms.sight,
+        initial,
+        scene.samples.stops,
+        terms.guide,
+        terms.drawn,
+    )
+    return finish(scene, terms, path, timed, report, checked)
+
+
+def finish(
+    scene: Scene,
+    terms: Terms,
+    path: JointPath,
+    timed: TimedPath,
+    report: Report,
+    checked: Collisions | None,
+) -> Result:
+    """The schedule, the timing and collision checks, the figures: the result.
+
+    Args:
+        scene: the prepared scene.
+        terms: the optimizer's terms (comfort, drawn).
+        path: the optimized knots.
+        timed: the verified trajectory.
+        report: its verification report.
+        checked: its collision check, when the retries ran it already (else run here).
+
+    """
+    s, robot = scene.loaded.spec, scene.robot
+    target_times = timed.knot_times[path.knot_of_tuple]
+    with stage("legibility"):  # the schedule: what is said when
+        plan = schedule(
+            timed,
+            stroke_interval(timed, path.knot_of_tuple),
+            target_times,
+            scene.speech,
+            s.timing.stroke_budget,
+        )
+    metrics = dict(report.metrics)
+    metrics.update({f"{k}_s": v for k, v in plan.phases.items()})
+    metrics.update(
+        comfort_metrics(
+            timed.velocities,
+            timed.accelerations,
+            robot.velocity_limits,
+            robot.acceleration_limits,
+            terms.comfort,
+        )
+    )
+    view = scene.view
+    if view is not None:
+        metrics.update(
+            viewpoint_score=view.score, viewpoint_area=view.area, viewpoint_distinct=view.distinct
+        )
+        if isinstance(view, Typical):  # a stroke technique's view: the shape it reads nearest
+            metrics["viewpoint_nearest"] = view.nearest
+    checks = list(report.checks) + timing_checks(s.timing, plan, target_times, timed)
+    if s.verify.collisions != "off":
+        with stage("collisions"):  # unless solve_with_retries checked this trajectory already
+            check, found = checked or verify_collisions(
+                robot, timed.times, timed.positions, s.verify.collisions, s.verify.collision_rate
+            )
+        checks.append(check)
+        metrics.update(found)
+    with stage("legibility"):
+        metrics.update(_figures(scene, timed, plan.stroke, (target_times, terms.drawn)))
+    report = Report(tuple(checks), report.targets, metrics)
+    log.info("%s: %s", scene.loaded.name, report.summary())
+    return Result(
+        scene.loaded,
+        robot,
+        scene.obj,
+        scene.samples,
+        scene.goals,
+        path,
+        timed,
+        report,
+        scene.audience,
+        plan,
+    )
+
+
+def _figures(
+    scene: Scene,
+    timed: TimedPath,
+    stroke: tuple[float, float],
+    drawing: tuple[np.ndarray, np.ndarray],
+) -> dict[str, float | int | str]:
+    """The legibility and motion figures of the stroke (and the dimensionless jerk)."""
+    s, obj, goals = scene.loaded.spec, scene.obj, scene.goals
+    if s.object.keyframes is not None:  # a use gesture: its shape is the keyframes' path
+        shape = keyframe_path(goals.positions)
+    else:
+        mode = "surface" if s.technique == "points" else "outline"
+        shape = shape_points(obj.mesh, obj.T_base_object, mode, scene.audience.direction)
+    out: dict[str, float | int | str] = {}
+    out.update(
+        legibility_metrics(
+            scene.robot,
+            scene.audience,
+            timed.times,
+            timed.positions,
+            stroke,
+            shape,
+            obj,
+            scene.candidates,
+            drawing,
+        )
+    )
+    out["dimensionless_jerk"] = trajectory_jerk(timed)
+    out.update(motion_metrics(scene.robot, timed, stroke, drawing))
+    return out
