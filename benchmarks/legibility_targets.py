@@ -54,7 +54,7 @@ import optgesture  # noqa: E402
 from optgesture.depiction.choose import choose  # noqa: E402
 from optgesture.errors import OptGestureError  # noqa: E402
 from optgesture.pipeline.drawing import canvas_of  # noqa: E402
-from optgesture.pipeline.objects import place_object, resolve_robot  # noqa: E402
+from optgesture.pipeline.scene import prepare_scene  # noqa: E402
 from optgesture.spec import load_spec, spec_from_dict  # noqa: E402
 
 SHARED = Path("/work/shared/objects")
@@ -98,8 +98,8 @@ def _applies(technique: str, loaded: Any, round_: bool) -> bool:
     if technique != "enclose":
         return True
     try:
-        robot = resolve_robot(loaded)
-        return choose(canvas_of(loaded, place_object(loaded, robot), robot))[0] == "enclose"
+        scene = prepare_scene(loaded)  # the object turned to its view, as solve() draws it
+        return choose(canvas_of(scene.loaded, scene.obj, scene.robot))[0] == "enclose"
     except OptGestureError:
         return True  # measured: its row shows the error
 

@@ -49,13 +49,7 @@ from common import cache_folder, cpu_model, run_main  # noqa: E402 - benchmarks/
 from optgesture.errors import OptGestureError, SolveError  # noqa: E402
 from optgesture.optimize.ik import solve_ik  # noqa: E402
 from optgesture.optimize.solve import optimize  # noqa: E402
-from optgesture.pipeline import (  # noqa: E402
-    make_goals,
-    place_object,
-    resolve_robot,
-    sample_object,
-    solve,
-)
+from optgesture.pipeline import prepare_scene, solve  # noqa: E402
 from optgesture.spec import load_spec  # noqa: E402
 from optgesture.timing.retime import retime  # noqa: E402
 
@@ -329,10 +323,7 @@ def _attempt_label(attempts: list[dict]) -> str:
 #: The functions ``optgesture.pipeline.solve()`` calls, by the stage they are counted in.
 STAGES = {
     "load_spec": "load",
-    "resolve_robot": "prep",
-    "place_object": "prep",
-    "sample_object": "prep",
-    "make_goals": "prep",
+    "prepare_scene": "prep",
     "optimize": "optimize",
     "retime": "retime",
     "verify": "verify",
@@ -904,12 +895,9 @@ def run(args: argparse.Namespace, cache: Path) -> dict:
         "jit_scaling": bool(args.jit_scaling),
     }
 
-    # goals built once with the pipeline stages, as solve() builds them
-    loaded = load_spec(SPEC)
-    robot = resolve_robot(loaded)
-    obj = place_object(loaded, robot)
-    samples = sample_object(loaded, obj, robot)
-    goals = make_goals(loaded, robot, obj, samples)
+    # goals built once by the scene solve() starts from
+    scene = prepare_scene(load_spec(SPEC))
+    loaded, robot, goals = scene.loaded, scene.robot, scene.goals
     settings = loaded.spec.optimization
     dmin = (
         robot.config.min_effector_distance
