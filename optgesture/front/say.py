@@ -29,7 +29,7 @@ from optgesture.robot.model import Robot, load_robot
 
 log = logging.getLogger(__name__)
 
-POINTS = {"form": 24, "outline": 16}
+POINTS = {"form": 24, "outline": 16}  # goal points sampled per shape representation
 AUDIENCE_DISTANCE = 2.0  # [m] in front of the gesture space, for several viewers
 SEAT = 0.6  # [m] between viewers in that row
 MAX_SEATS = 16  # the audience's row holds at most this many viewpoints
@@ -174,7 +174,8 @@ def gesture_spec(
         spec.update(_use_gesture(e, robot))
     elif c.representation == "outline":
         path = Path(folder or ".") / f"{e.name.replace(' ', '_')}_outline.obj"
-        obj = trimesh.exchange.obj.export_obj(e.meshes["outline"])  # type: ignore[no-untyped-call]
+        slab = e.representation("outline").mesh  # an outline always has its slab
+        obj = trimesh.exchange.obj.export_obj(slab)  # type: ignore[no-untyped-call]
         write_atomic(path, obj)
         spec["object"].update(mesh=str(path.resolve()), rotation_deg=[0, 0, 0])
     else:
