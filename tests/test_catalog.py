@@ -7,6 +7,7 @@ import pytest
 
 from optgesture.errors import CatalogError, UnknownNameError
 from optgesture.front.catalog.catalog import BUNDLED, build_catalog, load_catalog
+from optgesture.front.catalog.lexicon import lexicon_words
 
 from .utils import DATA, write_yaml
 
@@ -141,3 +142,11 @@ def test_representation_of_an_unknown_kind():
     with pytest.raises(UnknownNameError) as exc:
         star.representation("form")
     assert "catalog object 'star'" in str(exc.value) and "outline" in str(exc.value)
+
+
+def test_lexicon_words_name_bundled_categories():
+    words = lexicon_words()
+    assert words["orb"] == "ball" and words["crate"] == "box"
+    assert set(words.values()) <= set(load_catalog().categories)
+    with pytest.raises(TypeError):
+        words["orb"] = "box"  # type: ignore[index]

@@ -3,14 +3,14 @@
 import numpy as np
 import pytest
 
-from optgesture.errors import UnknownNameError
+from optgesture.errors import SpecError, UnknownNameError
 from optgesture.front.catalog.catalog import load_catalog
 from optgesture.front.salience import factors as f
-from optgesture.front.salience.context import Context
+from optgesture.front.salience.context import Context, context_from_file
 from optgesture.front.salience.rank import rank
 from optgesture.robot.model import load_robot
 
-from .utils import DATA
+from .utils import DATA, write_yaml
 
 EXTRA = DATA / "catalog" / "extra.yaml"
 
@@ -138,3 +138,16 @@ def test_scores_are_the_factors_and_the_total_their_weighted_mean(pr2):
         mean = sum(weights[k] * v for k, v in by_hand.items()) / 4.5
         assert c.total == pytest.approx(mean, abs=1e-12)
         assert c.scores.strongest() == max(by_hand, key=lambda k: by_hand[k])
+
+
+def test_context_from_a_file(tmp_path):
+    path = write_yaml(
+        tmp_path, "viewers: 3\nsetting: public\nweights: {speech: 0.5}\nseed: 4\n", "ctx.yaml"
+    )
+    ctx = context_from_file(path)
+    assert (ctx.viewers, ctx.setting, ctx.importance, ctx.seed) == (3, "public", None, 4)
+    assert dict(ctx.weights) == {"speech": 0.5} and ctx.weight("kinematic") == 1.0
+    bad = write_yaml(tmp_path, "importance: 2\n", "bad.yaml")
+    with pytest.raises(SpecError) as exc:
+        context_from_file(bad)
+    assert (exc.value.source, exc.value.key) == (str(bad), "importance")
