@@ -8,7 +8,7 @@ structure: the ball's centre moved by up to a few cm, ``timing.duration`` among 
 
 1. serially in this process (``run_job``), after one untimed warm-up problem (robot model,
    collision decomposition, toppra loaded): (a) with solver reuse (the in-process cache of
-   built Ipopt solvers, ``optgesture.optimize.problem._cached``, kept); (b) without reuse (the
+   built Ipopt solvers, ``optgesture.nlp.problem._cached``, kept); (b) without reuse (the
    cache cleared before each problem, so each one builds its solver); (c) with reuse and
    ``optimization.jit: true`` (the NLP compiled to C; the compile is done by an untimed
    warm-up). The optimization stage alone is figured from the rows' ``solve_time_s`` and
@@ -67,7 +67,7 @@ from optgesture.batch import DaskBackend, Job, LocalPool, make_job, run_job  # n
 from optgesture.batch.backends import Backend  # noqa: E402
 from optgesture.batch.warm import KNOTS_FILE, depend, parse_knots  # noqa: E402
 from optgesture.errors import MissingExtraError, SchedulerError  # noqa: E402
-from optgesture.optimize import problem  # noqa: E402
+from optgesture.nlp import problem  # noqa: E402
 from optgesture.spec.load import read_yaml  # noqa: E402
 from optgesture.stopwatch import STAGES  # noqa: E402
 

@@ -43,7 +43,7 @@ from common import cache_folder, machine, print_footer, run_main  # noqa: E402 -
 
 import optgesture  # noqa: E402
 from optgesture.errors import OptGestureError, SolveError  # noqa: E402
-from optgesture.optimize.problem import solvers_built  # noqa: E402
+from optgesture.nlp.problem import solvers_built  # noqa: E402
 from optgesture.robot.model import load_robot  # noqa: E402
 from optgesture.spec import LoadedSpec, spec_from_dict  # noqa: E402
 from optgesture.spec.load import read_yaml  # noqa: E402
@@ -56,8 +56,8 @@ SOFTBANK = ("pepper", "nao")
 #: the modules that look ``optimize`` up by name (every Ipopt call goes through one of them)
 OPTIMIZE_CALLERS = (
     "optgesture.retries",
-    "optgesture.optimize.avoid",
-    "optgesture.optimize.sequential",
+    "optgesture.nlp.avoid",
+    "optgesture.nlp.sequential",
 )
 
 

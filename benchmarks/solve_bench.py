@@ -47,8 +47,8 @@ if str(ROOT) not in sys.path:
 from common import cache_folder, cpu_model, run_main  # noqa: E402 - benchmarks/common.py
 
 from optgesture.errors import OptGestureError, SolveError  # noqa: E402
-from optgesture.optimize.ik import solve_ik  # noqa: E402
-from optgesture.optimize.solve import optimize  # noqa: E402
+from optgesture.nlp.ik import solve_ik  # noqa: E402
+from optgesture.nlp.solve import optimize  # noqa: E402
 from optgesture.pipeline import (  # noqa: E402
     load_spec,
     make_goals,

@@ -27,8 +27,8 @@ from optgesture.legibility.occlusion import sight_rows
 from optgesture.legibility.stages import audience_of, orient_object, resolve_view, view_direction
 from optgesture.legibility.typical import Typical
 from optgesture.legibility.viewers import Audience
-from optgesture.optimize.solve import JointPath, knot_layout
-from optgesture.optimize.transitions import phase_guide
+from optgesture.nlp.solve import JointPath, knot_layout
+from optgesture.nlp.transitions import phase_guide
 from optgesture.prepare import (
     PlacedObject,
     effector_sides,

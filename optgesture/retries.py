@@ -18,10 +18,10 @@ import numpy as np
 from optgesture.errors import DurationError
 from optgesture.goals import GoalSet
 from optgesture.legibility.cost import ImageTerm
-from optgesture.optimize.avoid import avoid_collisions
-from optgesture.optimize.sequential import plan_sequential
-from optgesture.optimize.solve import JointPath, optimize
-from optgesture.optimize.transitions import PhaseGuide
+from optgesture.nlp.avoid import avoid_collisions
+from optgesture.nlp.sequential import plan_sequential
+from optgesture.nlp.solve import JointPath, optimize
+from optgesture.nlp.transitions import PhaseGuide
 from optgesture.report import Check
 from optgesture.robot.model import Robot
 from optgesture.spec import LoadedSpec
@@ -71,7 +71,7 @@ def solve_with_retries(
     initial guess instead of ``optimization.warm_start`` (not with the sequential planner,
     which holds the other arms at its initial guess). ``stops`` are the tuples at which the
     hands stop (a traced contour's corners, see :func:`optgesture.timing.phases.with_phases`).
-    ``guide`` is the phases' guide (:mod:`optgesture.optimize.transitions`), or None.
+    ``guide`` is the phases' guide (:mod:`optgesture.nlp.transitions`), or None.
     ``drawing`` (M, n): whether each hand draws at each tuple (the human profile's pace
     follows the hands that draw), or None.
 

@@ -6,7 +6,7 @@ import pytest
 import optgesture
 from optgesture.collision import check_trajectory, collision_model
 from optgesture.collision.linearize import check_gradient, linearize
-from optgesture.optimize.solve import _slots
+from optgesture.nlp.solve import _slots
 from optgesture.robot.model import load_robot
 from optgesture.spec import spec_from_dict
 

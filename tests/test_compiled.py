@@ -18,7 +18,7 @@ _SOLVE = """
 import logging, sys
 import casadi as ca
 logging.basicConfig(level=logging.WARNING, format="%(levelname)s %(message)s")
-from optgesture.optimize.compiled import compiled_solver
+from optgesture.nlp.compiled import compiled_solver
 x, p = ca.SX.sym("x", 3), ca.SX.sym("p", 3)
 f = ca.sumsqr(x - p) if sys.argv[1] == "minus" else ca.sumsqr(x + p)
 solver, cached = compiled_solver(

@@ -6,9 +6,9 @@ import pytest
 from optgesture.cache import cache_dir
 from optgesture.errors import SolveError
 from optgesture.goals.goalset import GoalSet
-from optgesture.optimize.ik import solve_ik
-from optgesture.optimize.problem import knot_map
-from optgesture.optimize.solve import optimize
+from optgesture.nlp.ik import solve_ik
+from optgesture.nlp.problem import knot_map
+from optgesture.nlp.solve import optimize
 from optgesture.robot.model import load_robot
 from optgesture.spec.schema import OptimizationSpec
 
@@ -137,7 +137,7 @@ def test_compiled_matches_virtual_machine(pr2, tmp_path, monkeypatch):
     assert jit.stats["iterations"] == ref.stats["iterations"]
     assert np.allclose(jit.angles, ref.angles, atol=1e-8)
     # a new structure object with the same content: the library comes from the disk cache
-    import optgesture.optimize.problem as problem
+    import optgesture.nlp.problem as problem
 
     problem._cached.cache_clear()
     again = optimize(pr2, goals, OptimizationSpec(jit=True))
@@ -158,7 +158,7 @@ def test_ik_reaches_positions(pr2):
 _COMPILE_ONE = """
 import sys, time
 import casadi as ca
-from optgesture.optimize.compiled import compiled_solver
+from optgesture.nlp.compiled import compiled_solver
 time.sleep(float(sys.argv[1]))
 x, p = ca.SX.sym("x", 3), ca.SX.sym("p", 3)
 solver, cached = compiled_solver(

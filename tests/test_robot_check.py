@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 
 from optgesture import cli
 from optgesture.cli import app
-from optgesture.optimize.ik import solve_ik
+from optgesture.nlp.ik import solve_ik
 from optgesture.robot.check import check_robot
 from optgesture.robot.config import ROBOTS_DIR
 from optgesture.robot.workspace import _UNITS, _sides

@@ -14,7 +14,7 @@ import trimesh
 
 import optgesture
 from optgesture.io.trajectory import read_trajectory
-from optgesture.optimize.transitions import MARGIN, grown_silhouette, guide_line, phase_guide
+from optgesture.nlp.transitions import MARGIN, grown_silhouette, guide_line, phase_guide
 from optgesture.shapes.sampling import view_basis
 
 from .utils import PROBLEMS
@@ -176,7 +176,7 @@ def test_traced_ball_phases_keep_off_the_ball_as_seen(traced_ball, phase):
 
 def test_a_guide_for_other_phase_knots_is_refused():
     from optgesture.goals.goalset import GoalSet
-    from optgesture.optimize.solve import optimize
+    from optgesture.nlp.solve import optimize
     from optgesture.robot.model import load_robot
     from optgesture.spec.schema import OptimizationSpec
 

@@ -3,7 +3,7 @@
 Every backend has one method, :meth:`Backend.run`, which yields ``(job, outcome)`` as jobs
 finish, in any order, keeping at most ``2 x workers`` jobs in flight (so thousands of
 problems do not all sit in memory, and a broken pool costs few re-runs). Workers keep their
-built solvers between jobs (:func:`optgesture.optimize.problem.get_transcription`), so a
+built solvers between jobs (:func:`optgesture.nlp.problem.get_transcription`), so a
 worker builds each NLP structure once.
 """
 

@@ -107,7 +107,7 @@ def sight_rows(
 
     Returns:
         ``(rows, worst, hidden)``: per (knot, viewer, hand) closer than :data:`CLEARANCE`,
-        a row ``(segment, a, b, lower)`` as for :func:`optgesture.optimize.solve.optimize`;
+        a row ``(segment, a, b, lower)`` as for :func:`optgesture.nlp.solve.optimize`;
         the smallest sight-line clearance [m] (>= 0 when every hand is in sight); the number
         of hidden (knot, viewer, hand) triples.
 

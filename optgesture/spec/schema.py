@@ -231,7 +231,7 @@ class WeightsSpec(_Strict):
             in task space from the hand at rest to the stroke's end that keeps off the
             object's silhouette as the viewer sees it (grown by 10% of its extent): the
             straight line where that is clear, else round the outline
-            (:mod:`optgesture.optimize.transitions`); 0: joint-space smoothness alone.
+            (:mod:`optgesture.nlp.transitions`); 0: joint-space smoothness alone.
 
     """
 

@@ -3,7 +3,7 @@
 The stroke (the traced shape, through the optimized knots) is retimed by TOPP-RA as before.
 The preparation runs from the rest posture to the stroke's first knot and the retraction from
 its last knot back to rest, each a cubic through its phase knots (placed by the optimizer
-along a short way round the object: :mod:`optgesture.optimize.transitions`), time-optimal
+along a short way round the object: :mod:`optgesture.nlp.transitions`), time-optimal
 under the same limits, starting and ending at rest. The three are sampled together on one
 uniform grid.
 

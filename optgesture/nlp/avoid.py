@@ -24,8 +24,8 @@ from optgesture.collision import collision_model
 from optgesture.collision.linearize import active_pairs, linearize
 from optgesture.errors import SolveError
 from optgesture.goals.goalset import GoalSet
-from optgesture.optimize.solve import JointPath, optimize
-from optgesture.optimize.transitions import PhaseGuide
+from optgesture.nlp.solve import JointPath, optimize
+from optgesture.nlp.transitions import PhaseGuide
 from optgesture.robot.model import Robot
 from optgesture.spec.schema import OptimizationSpec
 

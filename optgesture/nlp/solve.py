@@ -15,8 +15,8 @@ import numpy as np
 
 from optgesture.errors import SolveError
 from optgesture.goals.goalset import GoalSet
-from optgesture.optimize.ik import solve_ik
-from optgesture.optimize.problem import (
+from optgesture.nlp.ik import solve_ik
+from optgesture.nlp.problem import (
     Structure,
     get_transcription,
     knot_map,
@@ -25,7 +25,7 @@ from optgesture.optimize.problem import (
     pack_parameters,
     solvers_built,
 )
-from optgesture.optimize.transitions import PhaseGuide
+from optgesture.nlp.transitions import PhaseGuide
 from optgesture.robot.model import Robot
 from optgesture.spec.schema import OptimizationSpec
 from optgesture.stopwatch import timed
@@ -144,7 +144,7 @@ def optimize(
         phases: plan the preparation and the retraction too (:func:`knot_layout`): the
             first and last knots are held at rest, the step limits leave their segments free.
         guide: with phases, where the phase knots should run
-            (:class:`optgesture.optimize.transitions.PhaseGuide`, for ``phase_knots``), or
+            (:class:`optgesture.nlp.transitions.PhaseGuide`, for ``phase_knots``), or
             None; a zero weight leaves it out of the NLP.
 
     Returns:

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from optgesture.optimize.compiled import compiled_solver
+from optgesture.nlp.compiled import compiled_solver
 from optgesture.robot.kinematics import fk_function
 from optgesture.robot.model import Robot
 
@@ -67,7 +67,7 @@ class Structure:
         image_chords: whether the mid-knot chord term is too (forward kinematics half-way
             between knots: about 3x the Hessian's cost).
         phase_guide: free knots P of each phase pulled to their guide
-            (:mod:`optgesture.optimize.transitions`: the knots and the hand half-way between
+            (:mod:`optgesture.nlp.transitions`: the knots and the hand half-way between
             consecutive phase knots, their points are parameters); 0: no guide.
 
     """
@@ -308,7 +308,7 @@ def pack_guide(tr: Transcription, guide) -> np.ndarray:
 
     Args:
         tr: the transcription.
-        guide: an :class:`optgesture.optimize.transitions.PhaseGuide`, or None.
+        guide: an :class:`optgesture.nlp.transitions.PhaseGuide`, or None.
 
     """
     if not tr.structure.phase_guide:

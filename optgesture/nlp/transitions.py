@@ -12,7 +12,7 @@ is interpolated between the two ends.
 
 The optimizer pulls each free phase knot, and the hand half-way between consecutive phase
 knots, to the guide point at the same fraction of the guide's length
-(``optimization.weights.phase_path``; :mod:`optgesture.optimize.problem`).
+(``optimization.weights.phase_path``; :mod:`optgesture.nlp.problem`).
 """
 
 from __future__ import annotations

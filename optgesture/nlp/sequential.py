@@ -18,9 +18,9 @@ from optgesture.collision import collision_model
 from optgesture.collision.geometry import BODY
 from optgesture.collision.linearize import pairs_of_arm
 from optgesture.goals.goalset import GoalSet
-from optgesture.optimize.avoid import avoid_collisions
-from optgesture.optimize.solve import JointPath, knot_layout, optimize
-from optgesture.optimize.transitions import PhaseGuide
+from optgesture.nlp.avoid import avoid_collisions
+from optgesture.nlp.solve import JointPath, knot_layout, optimize
+from optgesture.nlp.transitions import PhaseGuide
 from optgesture.robot.model import Robot
 from optgesture.spec.schema import OptimizationSpec
 
