@@ -55,8 +55,9 @@ def test_slots_keep_the_tightest_rows():
     X0 = np.zeros((K, nv))
     rows = [(0, np.array([1.0, 0]), np.zeros(2), 0.5), (0, np.array([1.0, 0]), np.zeros(2), 0.9)]
     P, lb = _slots(rows, S, K, nv, X0)
-    assert lb[0] == 0.9 and np.isneginf(lb[1])  # the row with less slack wins its segment
-    assert P.reshape(2 * nv, S * (K - 1), order="F")[0, 0] == 1.0
+    assert lb.shape == (S, K - 1) and P.shape == (2 * nv, S * (K - 1))
+    assert lb[0, 0] == 0.9 and np.isneginf(lb[0, 1])  # the row with less slack wins its segment
+    assert P[0, 0] == 1.0
 
 
 # problems whose arms interpenetrate (or sink into the body) when the optimizer ignores

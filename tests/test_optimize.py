@@ -7,8 +7,8 @@ from optgesture.cache import cache_dir
 from optgesture.errors import SolveError
 from optgesture.goals.goalset import GoalSet
 from optgesture.nlp.ik import solve_ik
-from optgesture.nlp.problem import knot_map
 from optgesture.nlp.solve import optimize
+from optgesture.nlp.structure import knot_map
 from optgesture.robot.model import load_robot
 from optgesture.spec.schema import OptimizationSpec
 

@@ -12,12 +12,18 @@ import functools
 import logging
 import time
 from dataclasses import dataclass
+from typing import Protocol
 
 import casadi as ca
 import numpy as np
 
 from optgesture.nlp.compiled import compiled_solver
-from optgesture.robot.kinematics import fk_function
+from optgesture.nlp.constraints import CONSTRAINTS
+from optgesture.nlp.costs import COSTS
+from optgesture.nlp.layout import Block, Layout
+from optgesture.nlp.structure import WEIGHT_NAMES, Structure, parameter_layout
+from optgesture.nlp.terms import context
+from optgesture.nlp.transitions import PhaseGuide
 from optgesture.robot.model import Robot
 
 log = logging.getLogger(__name__)
@@ -43,96 +49,85 @@ IPOPT_DEFAULTS: dict[str, float | int | str] = {
     "linear_solver": "mumps",
 }
 
-WEIGHT_NAMES = ("position", "orientation", "velocity", "acceleration", "rest")
 
-
-@dataclass(frozen=True)
-class Structure:
-    """What fixes the shape of the NLP (everything else is a parameter).
+class ImageData(Protocol):
+    """The image-plane term's data (:class:`optgesture.legibility.cost.ImageTerm`).
 
     Attributes:
-        robot_key: identity of the robot model (config path).
-        knots: number of knots K.
-        n_effectors: number of end-effectors n.
-        knot_of_tuple: knot index of each tuple, length M, strictly increasing.
-        orientation: ``axis``, ``full`` or ``none``.
-        step_limits: whether joint steps between knots are bounded (a duration is set).
-        midpoints: whether the hand separation is also constrained half-way between knots
-            (triples the Hessian's cost: used only when a dense check finds the hands too close).
-        jit: whether the NLP's functions are compiled to C (cached on disk).
-        collision_slots: linear constraint slots per knot segment, for linearized collision
-            distances (``a . theta_k + b . theta_k+1 >= lower``; a, b, lower given per solve).
-        image_plane: whether the viewers' image-plane term of the goals is in the cost
-            (:mod:`optgesture.legibility.cost`; its matrices are parameters).
-        image_chords: whether the mid-knot chord term is too (forward kinematics half-way
-            between knots: about 3x the Hessian's cost).
-        phase_guide: free knots P of each phase pulled to their guide
-            (:mod:`optgesture.nlp.transitions`: the knots and the hand half-way between
-            consecutive phase knots, their points are parameters); 0: no guide.
+        weight: the goals' weight [1/m^2].
+        chord_weight: the mid-knot chords' weight [1/m^2].
+        mid_targets: (K - 1, n, 3) the chord points, base frame [m].
+        mid_projectors: (K - 1, n, 3, 3) their projectors.
 
     """
 
-    robot_key: str
-    knots: int
-    n_effectors: int
-    knot_of_tuple: tuple[int, ...]
-    orientation: str
-    step_limits: bool = False
-    midpoints: bool = False
-    jit: bool = False
-    collision_slots: int = 0
-    image_plane: bool = False
-    image_chords: bool = False
-    phase_guide: int = 0
+    weight: float
+    chord_weight: float
+    mid_targets: np.ndarray
+    mid_projectors: np.ndarray
 
     @property
-    def n_tuples(self) -> int:
-        """Number of tuples M."""
-        return len(self.knot_of_tuple)
-
-
-def knot_map(n_tuples: int, knots: int) -> tuple[int, ...]:
-    """Spread M tuples evenly over K knots, first on knot 0 and last on knot K-1."""
-    if n_tuples == 1:
-        return (0,)
-    return tuple(int(round(m * (knots - 1) / (n_tuples - 1))) for m in range(n_tuples))
+    def goal_matrices(self) -> np.ndarray:
+        """(M, n, 3, 3) the goal term's matrices."""
 
 
 @dataclass(frozen=True, eq=False)
 class Transcription:
-    """A built NLP: the Ipopt solver and the layout of its variables, parameters, constraints.
+    """A built NLP: the Ipopt solver and the named layouts of its parameters and constraints.
 
     Attributes:
         structure: the structure it was built for.
         solver: the CasADi ``nlpsol`` (Ipopt).
         nv: joint angles per knot.
-        n_param: length of the parameter vector.
-        n_sep: number of end-effector separation constraints (first in ``g``).
-        n_step: number of joint-step constraints (after the separation ones).
+        parameters: the parameter vector's blocks (:func:`parameter_layout`).
+        constraints: the constraint vector's blocks, one per constraint term
+            (:data:`optgesture.nlp.constraints.CONSTRAINTS`).
+        bounds: each constraint block's (lower, upper) bound of every row, None where each
+            solve gives it (:meth:`constraint_bounds`).
         build_time: time to build the solver [s].
+        cached: whether the compiled solver came from the disk cache.
 
     """
 
     structure: Structure
     solver: ca.Function
     nv: int
-    n_param: int
-    n_sep: int
-    n_step: int
+    parameters: Layout
+    constraints: Layout
+    bounds: dict[str, tuple[float | None, float | None]]
     build_time: float
     cached: bool = False
 
+    def constraint_bounds(
+        self, lower: dict[str, np.ndarray], upper: dict[str, np.ndarray]
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """The constraint vector's bounds: the blocks given by name, the others the terms' own.
 
-def _orientation_error(R: ca.SX, target: ca.SX, axis: np.ndarray, mode: str) -> ca.SX:
-    """Orientation cost of one goal: 1 - cos(axis angle) or 3 - trace(R_goal^T R)."""
-    if mode == "axis":
-        return 1.0 - ca.dot(R @ ca.DM(axis), target)
-    tgt = ca.reshape(target, 3, 3)
-    return 3.0 - ca.trace(tgt.T @ R)
+        Args:
+            lower: lower bounds by block name, each of the block's shape.
+            upper: upper bounds likewise.
+
+        Raises:
+            LayoutError: a block whose term leaves a bound to the solve is not given, or one
+                is given with the wrong shape.
+
+        """
+        out = []
+        for given, side in ((lower, 0), (upper, 1)):
+            blocks = {
+                b.name: np.full(b.shape, self.bounds[b.name][side])
+                for b in self.constraints.blocks
+                if self.bounds[b.name][side] is not None
+            }
+            out.append(self.constraints.pack(**{**blocks, **given}))
+        return out[0], out[1]
 
 
 def build(robot: Robot, structure: Structure, options: dict | None = None) -> Transcription:
-    """Build the NLP and its Ipopt solver for a structure.
+    """Build the NLP and its Ipopt solver for a structure: the assembly of its named terms.
+
+    The objective adds :data:`optgesture.nlp.costs.COSTS` in order, the constraint vector
+    stacks :data:`optgesture.nlp.constraints.CONSTRAINTS` in order.
 
     Args:
         robot: the robot.
@@ -141,127 +136,31 @@ def build(robot: Robot, structure: Structure, options: dict | None = None) -> Tr
 
     """
     t0 = time.perf_counter()
-    K, n, nv = structure.knots, structure.n_effectors, robot.nv
-    M = structure.n_tuples
-    mode = structure.orientation
-    odim = 9 if mode == "full" else 3
-    fk = fk_function(robot.model, robot.effector_frame_ids, robot.base_frame_id)
-
-    X = ca.SX.sym("theta", nv, K)
-    P_pos = ca.SX.sym("p_pos", 3, M * n)
-    P_ori = ca.SX.sym("p_ori", odim, M * n)
-    P_w = ca.SX.sym("p_w", len(WEIGHT_NAMES))
-    P_rest = ca.SX.sym("p_rest", nv)
-    P_dmin = ca.SX.sym("p_dmin")
-    w = dict(zip(WEIGHT_NAMES, ca.vertsplit(P_w), strict=True))
-
-    knot_fk = [fk(X[:, k]) for k in range(K)]
-    pos_err = 0
-    ori_err = 0
-    for m, k in enumerate(structure.knot_of_tuple):
-        for e in range(n):
-            col = m * n + e
-            p, R = knot_fk[k][2 * e], knot_fk[k][2 * e + 1]
-            d = p - P_pos[:, col]
-            pos_err += ca.dot(d, d)
-            if mode != "none":
-                ori_err += _orientation_error(R, P_ori[:, col], robot.approach_axes[e], mode)
-    n_goals = M * n
-    J = w["position"] * pos_err / n_goals
-    if mode != "none":
-        J += w["orientation"] * ori_err / n_goals
-    if K > 1:
-        dX = X[:, 1:] - X[:, :-1]
-        J += w["velocity"] * ca.sumsqr(dX) / (K - 1)
-    if K > 2:
-        ddX = X[:, 2:] - 2 * X[:, 1:-1] + X[:, :-2]
-        J += w["acceleration"] * ca.sumsqr(ddX) / (K - 2)
-    J += w["rest"] * ca.sumsqr(X - ca.repmat(P_rest, 1, K)) / K
-
-    mid_fk = []
-    if (n > 1 and structure.midpoints) or structure.image_chords:
-        mid_fk = [fk(0.5 * (X[:, k] + X[:, k + 1])) for k in range(K - 1)]
-    P_img = ca.SX.sym("p_img", 0, 1)
-    if structure.image_plane:
-        # the viewers' image planes: goal errors and mid-knot chord errors, across the lines
-        # of sight (projectors and chord points are parameters)
-        P_Qg = ca.SX.sym("p_qg", 9, M * n)
-        P_mid = ca.SX.sym("p_mid", 3, (K - 1) * n)
-        P_Qm = ca.SX.sym("p_qm", 9, (K - 1) * n)
-        P_wimg = ca.SX.sym("p_wimg", 2)  # goals, chords
-        img, chord = 0, 0
-        for m, k in enumerate(structure.knot_of_tuple):
-            for e in range(n):
-                d = knot_fk[k][2 * e] - P_pos[:, m * n + e]
-                img += ca.dot(d, ca.reshape(P_Qg[:, m * n + e], 3, 3) @ d) / n_goals
-        for k in range(K - 1 if structure.image_chords else 0):
-            for e in range(n):
-                d = mid_fk[k][2 * e] - P_mid[:, k * n + e]
-                chord += ca.dot(d, ca.reshape(P_Qm[:, k * n + e], 3, 3) @ d) / ((K - 1) * n)
-        J += P_wimg[0] * img + P_wimg[1] * chord
-        P_img = ca.vertcat(ca.vec(P_Qg), ca.vec(P_mid), ca.vec(P_Qm), P_wimg)
-
-    P_guide = ca.SX.sym("p_guide", 0, 1)
-    if structure.phase_guide:
-        # the phases' guide (PhaseGuide.points): each free phase knot, and the hand half-way
-        # between consecutive knots, pulled to its point; not the chords that join the stroke
-        Pk = structure.phase_guide
-        G = 2 * Pk
-        P_gpts = ca.SX.sym("p_gpts", 3, 2 * G * n)
-        P_gw = ca.SX.sym("p_gw")
-        guide = 0
-        last = structure.knot_of_tuple[-1]
-        for phase in range(2):
-            for j in range(G):
-                if phase == 0:  # chord (0, 1), knot 1, chord (1, 2), ..., knot P
-                    k, at_knot = j // 2, j % 2 == 1
-                else:  # knot last + 1, chord (last + 1, last + 2), ..., chord to rest
-                    k, at_knot = last + (j + 1) // 2, j % 2 == 0
-                out = knot_fk[k + 1] if at_knot else fk(0.5 * (X[:, k] + X[:, k + 1]))
-                for e in range(n):
-                    d = out[2 * e] - P_gpts[:, (phase * G + j) * n + e]
-                    guide += ca.dot(d, d)
-        J += P_gw * guide / (2 * G * n)
-        P_guide = ca.vertcat(ca.vec(P_gpts), P_gw)
-
-    # separation at the knots and half-way between them (angles averaged: the spline through
-    # the knots passes close to that mid-point, and verification re-checks densely)
-    sep_fk = list(knot_fk)
-    if n > 1 and structure.midpoints:
-        sep_fk += mid_fk
-    g = []
-    for out in sep_fk:
-        for a in range(n):
-            for b in range(a + 1, n):
-                d = out[2 * a] - out[2 * b]
-                g.append(ca.dot(d, d) - P_dmin**2)
-    n_sep = len(g)
-    steps = ca.vec(X[:, 1:] - X[:, :-1]) if structure.step_limits else ca.SX.zeros(0, 1)
-    S = structure.collision_slots
-    P_col = ca.SX.sym("p_col", 2 * nv, S * (K - 1))
-    rows = [
-        ca.dot(P_col[:nv, k * S + j], X[:, k]) + ca.dot(P_col[nv:, k * S + j], X[:, k + 1])
-        for k in range(K - 1)
-        for j in range(S)
-    ]
-    g_all = ca.vertcat(*g, steps, *rows)
-    P = ca.vertcat(ca.vec(P_pos), ca.vec(P_ori), P_w, P_rest, P_dmin, ca.vec(P_col), P_img, P_guide)
-    x = ca.vec(X)
-    nlp = {"x": x, "p": P, "f": J, "g": g_all}
+    layout = parameter_layout(structure, robot.nv)
+    P, params = layout.symbols("p")
+    ctx = context(robot, structure, params)
+    costs = [t for t in (term(ctx) for term in COSTS) if t is not None]
+    J = costs[0].expression()
+    for t in costs[1:]:
+        J += t.expression()
+    rows = [term(ctx) for term in CONSTRAINTS]
+    g = ca.vertcat(*(r.expression for r in rows))
+    x = ca.vec(ctx.angles)
     ipopt = dict(IPOPT_DEFAULTS)
     ipopt.update(options or {})
     cached = False
     if structure.jit:
-        solver, cached = compiled_solver("gesture", x, P, J, g_all, ipopt)
+        solver, cached = compiled_solver("gesture", x, P, J, g, ipopt)
     else:
-        solver = ca.nlpsol(
-            "gesture", "ipopt", nlp, {"expand": True, "print_time": False, "ipopt": ipopt}
-        )
+        nlp = {"x": x, "p": P, "f": J, "g": g}
+        opts = {"expand": True, "print_time": False, "ipopt": ipopt}
+        solver = ca.nlpsol("gesture", "ipopt", nlp, opts)
     dt = time.perf_counter() - t0
-    log.info("built NLP K=%d M=%d n=%d nv=%d in %.2f s", K, M, n, nv, dt)
-    return Transcription(
-        structure, solver, nv, int(P.shape[0]), n_sep, int(steps.shape[0]), dt, cached
-    )
+    K, M, n = structure.knots, structure.n_tuples, structure.n_effectors
+    log.info("built NLP K=%d M=%d n=%d nv=%d in %.2f s", K, M, n, robot.nv, dt)
+    constraints = Layout("constraint", tuple(Block(r.name, r.shape) for r in rows))
+    bounds = {r.name: (r.lower, r.upper) for r in rows}
+    return Transcription(structure, solver, robot.nv, layout, constraints, bounds, dt, cached)
 
 
 @functools.lru_cache(maxsize=32)
@@ -274,58 +173,58 @@ def solvers_built() -> int:
     return _cached.cache_info().misses
 
 
-def get_transcription(robot: Robot, structure: Structure, options: dict | None = None):
+def get_transcription(
+    robot: Robot, structure: Structure, options: dict | None = None
+) -> Transcription:
     """The NLP for a structure, built once and reused (an in-process cache of 32 solvers)."""
     return _cached(robot, structure, tuple(sorted((options or {}).items())))
 
 
-def pack_image(tr: Transcription, term) -> np.ndarray:
-    """The image-plane block of the parameter vector (empty without the term).
+def image_blocks(tr: Transcription, term: ImageData | None) -> dict[str, np.ndarray]:
+    """The image-plane term's parameter blocks (none without the term).
 
     Args:
         tr: the transcription.
-        term: an :class:`optgesture.legibility.cost.ImageTerm`, or None.
+        term: the viewers' image-plane term (:class:`optgesture.legibility.cost.ImageTerm`),
+            for this K, or None.
 
     """
     if not tr.structure.image_plane:
-        return np.zeros(0)
+        return {}
+    assert term is not None  # a structure with the term is built only for one
     M, n, K = tr.structure.n_tuples, tr.structure.n_effectors, tr.structure.knots
-    qg = np.asarray(term.goal_matrices, float).reshape(M * n, 9).T
-    mid = np.asarray(term.mid_targets, float).reshape((K - 1) * n, 3).T
-    qm = np.asarray(term.mid_projectors, float).reshape((K - 1) * n, 9).T
-    return np.concatenate(
-        [
-            qg.ravel(order="F"),
-            mid.ravel(order="F"),
-            qm.ravel(order="F"),
-            [term.weight, term.chord_weight],
-        ]
-    )
+    return {
+        "image_goal_projectors": np.asarray(term.goal_matrices, float).reshape(M * n, 9).T,
+        "image_mid_targets": np.asarray(term.mid_targets, float).reshape((K - 1) * n, 3).T,
+        "image_mid_projectors": np.asarray(term.mid_projectors, float).reshape((K - 1) * n, 9).T,
+        "image_weights": np.array([term.weight, term.chord_weight], float),
+    }
 
 
-def pack_guide(tr: Transcription, guide) -> np.ndarray:
-    """The phase guide's block of the parameter vector (empty without it).
+def guide_blocks(tr: Transcription, guide: PhaseGuide | None) -> dict[str, np.ndarray]:
+    """The phase guide's parameter blocks (none without it).
 
     Args:
         tr: the transcription.
-        guide: an :class:`optgesture.nlp.transitions.PhaseGuide`, or None.
+        guide: the phases' guide, or None.
 
     """
     if not tr.structure.phase_guide:
-        return np.zeros(0)
+        return {}
+    assert guide is not None  # a structure with the guide is built only for one
     pts = np.asarray(guide.points, float).reshape(-1, 3).T
-    return np.concatenate([pts.ravel(order="F"), [guide.weight]])
+    return {"guide_points": pts, "guide_weight": np.asarray(guide.weight, float)}
 
 
-def pack_parameters(
+def goal_blocks(
     tr: Transcription,
     positions: np.ndarray,
     orientations: np.ndarray,
     weights: dict[str, float],
     rest: np.ndarray,
     min_distance: float,
-) -> np.ndarray:
-    """The parameter vector for one problem.
+) -> dict[str, np.ndarray]:
+    """The goals', weights' and rest posture's parameter blocks of one problem.
 
     Args:
         tr: the transcription.
@@ -347,6 +246,10 @@ def pack_parameters(
         ori = np.asarray(orientations, float).reshape(M * n, 3).T
     else:
         ori = np.zeros((3, M * n))
-    w = np.array([weights[k] for k in WEIGHT_NAMES], float)
-    p = np.concatenate([pos.ravel(order="F"), ori.ravel(order="F"), w, rest, [min_distance]])
-    return p
+    return {
+        "positions": pos,
+        "orientations": ori,
+        "weights": np.array([weights[k] for k in WEIGHT_NAMES], float),
+        "rest": np.asarray(rest, float),
+        "min_distance": np.asarray(min_distance, float),
+    }

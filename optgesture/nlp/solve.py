@@ -17,14 +17,13 @@ from optgesture.errors import SolveError
 from optgesture.goals.goalset import GoalSet
 from optgesture.nlp.ik import solve_ik
 from optgesture.nlp.problem import (
-    Structure,
     get_transcription,
-    knot_map,
-    pack_guide,
-    pack_image,
-    pack_parameters,
+    goal_blocks,
+    guide_blocks,
+    image_blocks,
     solvers_built,
 )
+from optgesture.nlp.structure import Structure, knot_map
 from optgesture.nlp.transitions import PhaseGuide
 from optgesture.robot.model import Robot
 from optgesture.spec.schema import OptimizationSpec
@@ -96,19 +95,35 @@ def knot_layout(settings: OptimizationSpec, n_tuples: int, phases: bool) -> tupl
 def _slots(
     rows: list[tuple[int, np.ndarray, np.ndarray, float]], S: int, K: int, nv: int, X0: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
-    """Parameters (2 nv per slot, column-major) and lower bounds of the collision slots."""
-    if S == 0:
-        return np.zeros(0), np.zeros(0)
+    """The collision slots' parameters ``a, b`` (2 nv, S (K-1)) and lower bounds (S, K-1).
+
+    Each segment's rows with the least slack at ``X0`` fill its ``S`` slots; an unused slot
+    has zero parameters and no lower bound.
+    """
     P = np.zeros((2 * nv, S * (K - 1)))
-    lb = np.full(S * (K - 1), -np.inf)
+    lb = np.full((S, K - 1), -np.inf)
     by_segment: dict[int, list] = {}
     for k, a, b, lower in rows:
         slack = float(a @ X0[k] + b @ X0[k + 1] - lower)
         by_segment.setdefault(k, []).append((slack, a, b, lower))
     for k, items in by_segment.items():
         for j, (_, a, b, lower) in enumerate(sorted(items, key=lambda x: x[0])[:S]):
-            P[:nv, k * S + j], P[nv:, k * S + j], lb[k * S + j] = a, b, lower
-    return P.ravel(order="F"), lb
+            P[:nv, k * S + j], P[nv:, k * S + j], lb[j, k] = a, b, lower
+    return P, lb
+
+
+def _step_bounds(step_limit: np.ndarray | None, K: int, lead: int, nv: int) -> np.ndarray:
+    """(nv, K-1) each joint's largest step between consecutive knots [rad] (none: (nv, 0)).
+
+    With phases (``lead`` knots each), the phases' segments are unbounded: the step limits
+    time the stroke, the phases are timed on their own.
+    """
+    if step_limit is None:
+        return np.zeros((nv, 0))
+    rows = np.tile(np.asarray(step_limit, float), (K - 1, 1))
+    if lead:
+        rows[:lead] = rows[K - 1 - lead :] = np.inf
+    return rows.T
 
 
 @timed("optimize")
@@ -191,7 +206,7 @@ def optimize(
     dmin = settings.hand_distance(robot.config.min_effector_distance) + settings.separation_margin
     weights = settings.weights.model_dump()
     weights["orientation"] *= robot.config.orientation_scale  # softer for 5-DoF arms
-    p = pack_parameters(tr, goals.positions, _targets(goals, mode), weights, robot.rest, dmin)
+    blocks = goal_blocks(tr, goals.positions, _targets(goals, mode), weights, robot.rest, dmin)
     if initial is not None:
         X0, t_ws, how = np.asarray(initial, float), 0.0, "given"
     else:
@@ -212,17 +227,13 @@ def optimize(
         mask = np.isfinite(held)
         lbx[mask] = ubx[mask] = held[mask]
     x0 = np.clip(X0.ravel(), lbx, ubx)
-    step = np.zeros(0) if step_limit is None else np.asarray(step_limit, float)
-    reps = K - 1 if step_limit is not None else 0
-    step_rows = np.tile(step, reps).reshape(reps, -1) if reps else np.zeros((0, 0))
-    if reps and lead:  # the step limits time the stroke; the phases are timed on their own
-        step_rows = step_rows.copy()
-        step_rows[:lead] = step_rows[K - 1 - lead :] = np.inf
+    step_rows = _step_bounds(step_limit, K, lead, robot.nv)
     col_p, col_lb = _slots(linear_rows or [], structure.collision_slots, K, robot.nv, X0)
-    p = np.concatenate([p, col_p, pack_image(tr, image), pack_guide(tr, guide)])
-    lbg = np.concatenate([np.zeros(tr.n_sep), -step_rows.ravel(), col_lb])
-    ubg = np.concatenate(
-        [np.full(tr.n_sep, np.inf), step_rows.ravel(), np.full_like(col_lb, np.inf)]
+    p = tr.parameters.pack(
+        **blocks, collision=col_p, **image_blocks(tr, image), **guide_blocks(tr, guide)
+    )
+    lbg, ubg = tr.constraint_bounds(
+        lower={"steps": -step_rows, "collision": col_lb}, upper={"steps": step_rows}
     )
     t0 = time.perf_counter()
     sol = tr.solver(x0=x0, p=p, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
