@@ -22,8 +22,8 @@ from optgesture.legibility.metrics import legibility_metrics
 from optgesture.legibility.occlusion import sight_rows
 from optgesture.legibility.stages import view_direction
 from optgesture.legibility.typical import Typical
-from optgesture.optimize.solve import JointPath, knot_layout
-from optgesture.optimize.transitions import PhaseGuide, phase_guide
+from optgesture.nlp.solve import JointPath, knot_layout
+from optgesture.nlp.transitions import PhaseGuide, phase_guide
 from optgesture.pipeline.result import Result
 from optgesture.pipeline.retries import Collisions, solve_with_retries
 from optgesture.pipeline.scene import Scene, prepare_scene

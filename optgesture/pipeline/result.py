@@ -8,7 +8,7 @@ import numpy as np
 
 from optgesture.goals import GoalSet
 from optgesture.legibility.viewers import Audience
-from optgesture.optimize.solve import JointPath
+from optgesture.nlp.solve import JointPath
 from optgesture.robot.model import Robot
 from optgesture.shapes import Samples
 from optgesture.shapes.placed import PlacedObject
