@@ -61,14 +61,14 @@ def main() -> None:
                 times[(avoid, planner)] = float("nan")
                 continue
             r = runs[-1]
-            t = statistics.median(x.path.stats["total_solve_time"] for x in runs)
+            t = statistics.median(x.path.stats.total_solve_time for x in runs)
             times[(avoid, planner)] = t
             mesh = check_trajectory(r.robot, r.timed.times, r.timed.positions, level="mesh")
             m = r.report.metrics
             err = sum(x["position_error_mm"] for x in r.report.targets)
             print(
-                f"{name:17s} {label:10s} {1e3 * t:8.1f} {r.path.stats['total_iterations']:5d} "
-                f"{r.path.stats.get('collision_iterations', 0):9d} "
+                f"{name:17s} {label:10s} {1e3 * t:8.1f} {r.path.stats.total_iterations:5d} "
+                f"{r.path.stats.to_dict().get('collision_iterations', 0):9d} "
                 f"{1e3 * mesh.minima['arm-arm'].distance:9.1f} "
                 f"{1e3 * mesh.minima['arm-body'].distance:9.1f} "
                 f"{m['position_error_max_free_mm']:9.3f} {r.timed.duration:6.2f}  {r.verified}"

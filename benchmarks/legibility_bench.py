@@ -74,7 +74,7 @@ def main() -> None:
             m = r.report.metrics
             print(
                 f"{name:15s} {label:10s} {1e3 * t:8.1f} {t / base:6.2f} "
-                f"{r.path.stats['total_iterations']:5d} {m['fidelity']:9.4f} "
+                f"{r.path.stats.total_iterations:5d} {m['fidelity']:9.4f} "
                 f"{m['visible_left']:5.2f}/{m['visible_right']:<5.2f}  {r.verified}"
             )
 

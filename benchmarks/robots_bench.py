@@ -114,14 +114,14 @@ def count_ipopt(tally: dict[str, float]):
             try:
                 path = _fn(*a, **k)
             except SolveError as exc:
-                st = exc.stats or {}
+                st = exc.stats.to_dict() if exc.stats else {}
                 tally["calls"] += 1
                 tally["iterations"] += max(int(st.get("iterations", 0)), 0)
                 tally["solve_time"] += float(st.get("solve_time", 0.0))
                 raise
             tally["calls"] += 1
-            tally["iterations"] += path.stats["iterations"]
-            tally["solve_time"] += path.stats["solve_time"]
+            tally["iterations"] += path.stats.iterations
+            tally["solve_time"] += path.stats.solve_time
             return path
 
         mod.optimize = wrapper
@@ -198,7 +198,7 @@ class RobotBench:
         finally:
             self.warmup_wall = time.perf_counter() - t0
             self.warmup_solvers = solvers_built() - n0
-        self.warmup_build = float(r.path.stats.get("build_time", math.nan))
+        self.warmup_build = float(r.path.stats.build_time)
         self.result = r
 
     def run(self) -> None:
@@ -215,7 +215,7 @@ class RobotBench:
             return
         self.wall.append(time.perf_counter() - t0)
         self.cpu.append(time.process_time() - c0)
-        st = r.path.stats
+        st = r.path.stats.to_dict()
         self.opt_time.append(float(st.get("total_solve_time", st["solve_time"])))
         self.iterations.append(int(st.get("total_iterations", st["iterations"])))
         self.n_attempts.append(len(st.get("attempts", [None])))
@@ -239,7 +239,7 @@ class RobotBench:
         r = self.result
         dmin = r.loaded.spec.optimization.min_effector_distance
         dmin = self.config.min_effector_distance if dmin is None else dmin
-        attempts = r.path.stats.get("attempts") or [{}]
+        attempts = r.path.stats.to_dict().get("attempts") or [{}]
         margin = attempts[-1].get("separation_margin", r.loaded.spec.optimization.separation_margin)
         return float(dmin + margin)
 

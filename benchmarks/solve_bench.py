@@ -183,15 +183,15 @@ class OptimizerBench:
         t0 = time.perf_counter()
         try:
             self.path = optimize(self.robot, self.goals, self.settings)
-            self.out["warmup_status"] = self.path.stats["status"]
-            self.out["build_time_s"] = self.path.stats["build_time"]
-            self.out["jit_cached"] = self.path.stats.get("jit_cached", False)
+            self.out["warmup_status"] = self.path.stats.status
+            self.out["build_time_s"] = self.path.stats.build_time
+            self.out["jit_cached"] = self.path.stats.jit_cached
         except SolveError as exc:
             self.failures.append(
-                {"run": "warm-up", "status": exc.stats.get("status"), "msg": str(exc)}
+                {"run": "warm-up", "status": getattr(exc.stats, "status", None), "msg": str(exc)}
             )
-            if "build_time" in exc.stats:
-                self.out["build_time_s"] = exc.stats["build_time"]
+            if exc.stats is not None:
+                self.out["build_time_s"] = exc.stats.build_time
         except OptGestureError as exc:  # building / compiling the NLP failed
             self.failures.append({"run": "build", "status": None, "msg": str(exc)})
             self.broken = True
@@ -205,21 +205,21 @@ class OptimizerBench:
             p = optimize(self.robot, self.goals, self.settings)
         except SolveError as exc:
             self.failures.append(
-                {"run": "timed", "status": exc.stats.get("status"), "msg": str(exc)}
+                {"run": "timed", "status": getattr(exc.stats, "status", None), "msg": str(exc)}
             )
             st = exc.stats
-            if "solve_time" in st:  # a failed solve still costs time: keep it in the median
-                self.solve.append(st["solve_time"])
-                self.ws.append(st.get("warm_start_time", 0.0))
-                self.iters.append(st.get("iterations", -1))
+            if st is not None:  # a failed solve still costs time: keep it in the median
+                self.solve.append(st.solve_time)
+                self.ws.append(st.warm_start_time)
+                self.iters.append(st.iterations)
             return
         self.wall.append(time.perf_counter() - t0)
         self.cpu.append(time.process_time() - c0)
-        self.solve.append(p.stats["solve_time"])
-        self.ws.append(p.stats["warm_start_time"])
-        self.iters.append(p.stats["iterations"])
-        self.statuses.append(p.stats["status"])
-        self.out["knots"] = p.stats["knots"]
+        self.solve.append(p.stats.solve_time)
+        self.ws.append(p.stats.warm_start_time)
+        self.iters.append(p.stats.iterations)
+        self.statuses.append(p.stats.status)
+        self.out["knots"] = p.stats.knots
         self.path = p
 
     def result(self) -> dict:
@@ -248,7 +248,7 @@ class OptimizerBench:
         out.setdefault("build_time_s", math.nan)
         path, robot = self.path, self.robot
         if path is not None:
-            out["objective"] = path.stats["objective"]
+            out["objective"] = path.stats.objective
             out["tracking"] = tracking(robot, self.goals, path.angles, path.knot_of_tuple, self.sep)
             try:
                 out["trajectory_duration_s"] = retime(
@@ -385,7 +385,7 @@ def staged_solve(spec_path: Path) -> dict:
     return {
         "times": times,
         "calls": calls,
-        "attempts": len(r.path.stats.get("attempts", [None])),
+        "attempts": len(r.path.stats.attempts or [None]),
         "verified": r.verified,
     }
 
@@ -417,7 +417,7 @@ class PipelineBench:
             return
         self.wall.append(time.perf_counter() - t0)
         self.cpu.append(time.process_time() - c0)
-        st = r.path.stats
+        st = r.path.stats.to_dict()
         att = st.get("attempts", [{"separation_margin": 0.0, "midpoints": False}])
         self.ipopt.append(st.get("total_solve_time", st["solve_time"]))
         self.iters.append(st.get("total_iterations", st["iterations"]))
@@ -480,7 +480,7 @@ class PipelineBench:
                     "summary": r.report.summary(),
                     "failed_checks": [c.name for c in r.report.checks if not c.passed],
                     "verify_metrics": dict(r.report.metrics),
-                    "attempt_details": r.path.stats.get("attempts"),
+                    "attempt_details": r.path.stats.to_dict().get("attempts"),
                 }
             )
         if self.stage_runs:

@@ -8,7 +8,10 @@ the valid choices.
 from __future__ import annotations
 
 from collections.abc import Iterable
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # the statistics' type only: errors import nothing of the library
+    from optgesture.nlp.stats import SolveStats
 
 
 def _choices(valid: Iterable[str], limit: int = 12) -> str:
@@ -153,11 +156,11 @@ class SolveError(OptGestureError):
     """The trajectory optimization did not converge. Keeps the solver statistics.
 
     Attributes:
-        stats: solver statistics (status, iterations, time, objective).
+        stats: the failed solve's statistics, or None (it did not start).
 
     """
 
-    def __init__(self, message: str, stats: dict[str, Any]) -> None:
+    def __init__(self, message: str, stats: SolveStats | None) -> None:
         self.stats = stats
         super().__init__(message)
 

@@ -28,6 +28,7 @@ from optgesture.legibility.stages import audience_of, orient_object, resolve_vie
 from optgesture.legibility.typical import Typical
 from optgesture.legibility.viewers import Audience
 from optgesture.nlp.solve import JointPath, knot_layout
+from optgesture.nlp.stats import SolveStats
 from optgesture.nlp.transitions import phase_guide
 from optgesture.prepare import (
     PlacedObject,
@@ -134,7 +135,7 @@ def solve(
         initial: (K, nv) joint angles at the knots to start the optimization from, overriding
             ``optimization.warm_start`` [rad] (a batch passes a similar problem's solution,
             :mod:`optgesture.batch.warm`); ignored where the knots' shape differs (after a
-            degradation step, say). The result's ``path.stats["warm_start"]`` says ``given``
+            degradation step, say). The result's ``path.stats.warm_start`` says ``given``
             where it was used.
 
     Returns:
@@ -180,7 +181,7 @@ def _solve(spec: LoadedSpec | str | Path | Mapping[str, Any], initial: np.ndarra
             result = _solve_once(loaded, initial)
         except (UnreachableTargetsError, SolveError) as exc:  # (before SpecError: a subclass)
             last = exc
-            _count(discarded, getattr(exc, "stats", None) or {})
+            _count(discarded, getattr(exc, "stats", None))
             kind = "workspace" if isinstance(exc, UnreachableTargetsError) else "limits"
             step = _degrade(loaded, original, kind, str(exc))
             if step is None:
@@ -232,17 +233,22 @@ def _solve(spec: LoadedSpec | str | Path | Mapping[str, Any], initial: np.ndarra
             _count(discarded, result.path.stats)
         before, loaded, fitting = loaded, step[0], isinstance(step[1], FitStep)
         (fits if fitting else steps).append(step[1])
-    result = dataclasses.replace(result, fit=tuple(fits))
+    stats = dataclasses.replace(
+        result.path.stats,
+        discarded_iterations=discarded["iterations"],
+        discarded_solve_time=discarded["solve_time"],
+    )
+    path = dataclasses.replace(result.path, stats=stats)
+    result = dataclasses.replace(result, fit=tuple(fits), path=path)
     result.degradation.extend(steps)
-    result.path.stats["discarded_iterations"] = discarded["iterations"]
-    result.path.stats["discarded_solve_time"] = discarded["solve_time"]
     return result
 
 
-def _count(total: dict, stats: dict) -> None:
+def _count(total: dict, stats: SolveStats | None) -> None:
     """Add a solve's Ipopt iterations and time [s] (all its attempts) to a running total."""
-    total["iterations"] += int(stats.get("total_iterations", stats.get("iterations", 0)) or 0)
-    total["solve_time"] += float(stats.get("total_solve_time", stats.get("solve_time", 0.0)) or 0)
+    if stats is not None:
+        total["iterations"] += stats.total_iterations
+        total["solve_time"] += stats.total_solve_time
 
 
 def _degrade(loaded: LoadedSpec, original: LoadedSpec, kind: str, why: str):

@@ -5,13 +5,14 @@ the dense verification finds the hands too close, or a joint past its limit, bet
 the NLP is re-solved from the previous solution with the matching margin widened (a parameter
 or a bound: the same NLP, no rebuild); when the collision avoidance held a target off, with
 the convex proxies closer (the meshes are verified). Every attempt is recorded in
-``path.stats["attempts"]``.
+``path.stats.attempts``.
 """
 
 from __future__ import annotations
 
 import logging
 from collections.abc import Callable
+from dataclasses import replace
 
 import numpy as np
 
@@ -20,7 +21,8 @@ from optgesture.goals import GoalSet
 from optgesture.legibility.cost import ImageTerm
 from optgesture.nlp.avoid import avoid_collisions
 from optgesture.nlp.sequential import plan_sequential
-from optgesture.nlp.solve import JointPath, optimize
+from optgesture.nlp.solve import Features, JointPath, optimize
+from optgesture.nlp.stats import Attempt
 from optgesture.nlp.transitions import PhaseGuide
 from optgesture.report import Check
 from optgesture.robot.model import Robot
@@ -67,7 +69,7 @@ def solve_with_retries(
     the collision avoidance moved the knots (and no collision found) is re-solved with the
     convex proxies' distance a third (at least ``MIN_COLLISION_DISTANCE``): the proxies are
     hulls around the meshes, which the verification checks. Every attempt is recorded
-    in ``path.stats["attempts"]``. ``initial`` (K, nv) [rad], if given, is the first attempt's
+    in ``path.stats.attempts``. ``initial`` (K, nv) [rad], if given, is the first attempt's
     initial guess instead of ``optimization.warm_start`` (not with the sequential planner,
     which holds the other arms at its initial guess). ``stops`` are the tuples at which the
     hands stop (a traced contour's corners, see :func:`optgesture.timing.phases.with_phases`).
@@ -84,56 +86,34 @@ def solve_with_retries(
     opt = loaded.spec.optimization
     phases = loaded.spec.timing.phases
     midpoints = False
-    attempts: list[dict] = []
+    attempts: list[Attempt] = []
     # the sequential planner holds the other arms at its initial guess: not a mere warm start
     given = initial is not None and opt.planner != "sequential"
     previous = np.asarray(initial, float) if given else None
     for attempt in range(1, MAX_ATTEMPTS + 1):
         avoid = opt.avoid_collisions and loaded.spec.verify.collisions != "off"
+        features = Features(step, midpoints, image, phases, guide)
         if opt.planner == "sequential":
             with stage("avoidance"):  # the arms' solves count to "optimize"
-                path = plan_sequential(
-                    robot, goals, opt, step, midpoints, previous, avoid, image, phases, guide
-                )
+                path = plan_sequential(robot, goals, opt, features, previous, avoid)
         else:
-            path = optimize(
-                robot,
-                goals,
-                opt,
-                step_limit=step,
-                midpoints=midpoints,
-                initial=previous,
-                image=image,
-                phases=phases,
-                guide=guide,
-            )
+            path = optimize(robot, goals, opt, features, initial=previous)
             if avoid or sight is not None:
                 with stage("avoidance"):
-                    path = avoid_collisions(
-                        robot,
-                        goals,
-                        opt,
-                        path,
-                        step_limit=step,
-                        midpoints=midpoints,
-                        image=image,
-                        phases=phases,
-                        pairs=None if avoid else np.zeros(0, int),
-                        extra=sight,
-                        guide=guide,
-                    )
+                    pairs = None if avoid else np.zeros(0, int)
+                    path = avoid_collisions(robot, goals, opt, path, features, None, pairs, sight)
         timed, report = _retime_and_verify(loaded, robot, goals, path, opt, image, stops, drawing)
         attempts.append(
-            {
-                "separation_margin": opt.separation_margin,
-                "limit_margin": opt.limit_margin,
-                "collision_distance": opt.collision_distance,
-                "midpoints": midpoints,
-                "iterations": path.stats["iterations"],
-                "warm_start": path.stats.get("warm_start"),
-                "solve_time": path.stats["solve_time"],
-                "failed": [c.name for c in report.failures],
-            }
+            Attempt(
+                separation_margin=opt.separation_margin,
+                limit_margin=opt.limit_margin,
+                collision_distance=opt.collision_distance,
+                midpoints=midpoints,
+                iterations=path.stats.iterations,
+                warm_start=path.stats.warm_start,
+                solve_time=path.stats.solve_time,
+                failed=tuple(c.name for c in report.failures),
+            )
         )
         failed = {c.name: c for c in report.failures}
         update: dict[str, float] = {}
@@ -146,7 +126,8 @@ def solve_with_retries(
         if (
             "position_tracking" in failed
             and "collisions" not in failed
-            and path.stats.get("collision_iterations", 0) > 0
+            and path.stats.avoidance is not None
+            and path.stats.avoidance.iterations > 0
             and opt.collision_distance > MIN_COLLISION_DISTANCE
         ):  # the convex proxies' margin held a target off; the meshes judge the collisions
             update["collision_distance"] = max(opt.collision_distance / 3, MIN_COLLISION_DISTANCE)
@@ -163,12 +144,10 @@ def solve_with_retries(
     collisions = None
     if stops and loaded.spec.verify.collisions != "off":
         with stage("collisions"):
-            timed, report, collisions = _unless_stops_collide(
+            path, timed, report, collisions = _unless_stops_collide(
                 loaded, robot, goals, path, opt, image, timed, report, drawing
             )
-    path.stats["attempts"] = attempts
-    path.stats["total_iterations"] = sum(a["iterations"] for a in attempts)
-    path.stats["total_solve_time"] = sum(a["solve_time"] for a in attempts)
+    path = replace(path, stats=replace(path.stats, attempts=tuple(attempts)))
     return path, timed, report, collisions
 
 
@@ -291,24 +270,25 @@ def _unless_stops_collide(
     timed: TimedPath,
     report: Report,
     drawing: np.ndarray | None = None,
-) -> tuple[TimedPath, Report, Collisions]:
+) -> tuple[JointPath, TimedPath, Report, Collisions]:
     """The stroke timed with its corner stops, unless they collide and the one-piece path not.
 
     Each piece between corner stops is a spline of its own, a little off the path that the
     collision avoidance kept clear; when the pieces collide (NAO's hands, one after the other
     at a small box), the path is timed in one piece, as the avoidance saw it. The collision
-    check of the trajectory returned comes with it (the pipeline does not run it again).
+    check of the trajectory returned comes with it (the pipeline does not run it again), and
+    the path, its statistics saying when the stops were dropped.
     """
     v = loaded.spec.verify
     checked = verify_collisions(robot, timed.times, timed.positions, v.collisions, v.collision_rate)
     if checked[0].passed:
-        return timed, report, checked
+        return path, timed, report, checked
     smooth, smooth_report = _retime_and_verify(
         loaded, robot, goals, path, opt, image, drawing=drawing
     )
     again = verify_collisions(robot, smooth.times, smooth.positions, v.collisions, v.collision_rate)
     if not again[0].passed:
-        return timed, report, checked
+        return path, timed, report, checked
     log.info("%s: the corner stops' pieces collide; the stroke is timed without them", loaded.name)
-    path.stats["corner_stops_dropped"] = True
-    return smooth, smooth_report, again
+    path = replace(path, stats=replace(path.stats, corner_stops_dropped=True))
+    return path, smooth, smooth_report, again

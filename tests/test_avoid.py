@@ -6,7 +6,7 @@ import pytest
 import optgesture
 from optgesture.collision import check_trajectory, collision_model
 from optgesture.collision.linearize import check_gradient, linearize
-from optgesture.nlp.solve import _slots
+from optgesture.nlp.bounds import collision_slots
 from optgesture.robot.model import load_robot
 from optgesture.spec import spec_from_dict
 
@@ -54,7 +54,7 @@ def test_slots_keep_the_tightest_rows():
     nv, K, S = 2, 3, 1
     X0 = np.zeros((K, nv))
     rows = [(0, np.array([1.0, 0]), np.zeros(2), 0.5), (0, np.array([1.0, 0]), np.zeros(2), 0.9)]
-    P, lb = _slots(rows, S, K, nv, X0)
+    P, lb = collision_slots(rows, S, K, nv, X0)
     assert lb.shape == (S, K - 1) and P.shape == (2 * nv, S * (K - 1))
     assert lb[0, 0] == 0.9 and np.isneginf(lb[0, 1])  # the row with less slack wins its segment
     assert P[0, 0] == 1.0
@@ -91,6 +91,6 @@ def test_unaware_solve_penetrates_and_aware_does_not(name, group):
     assert good.passed and min(m.distance for m in good.minima.values()) > 0
     assert not unaware.verified and [c.name for c in unaware.report.failures] == ["collisions"]
     assert aware.verified, aware.report.summary()
-    assert aware.path.stats["collision_iterations"] >= 1
+    assert aware.path.stats.avoidance.iterations >= 1
     # tracking is not given up for it
     assert aware.report.metrics["position_error_max_free_mm"] <= 1.0

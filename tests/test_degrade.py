@@ -62,8 +62,8 @@ def test_over_budget_traces_fewer_points():
             degradation={"enabled": False},
         )
         st = _solve(alone).path.stats
-        spent += st.get("total_iterations", st["iterations"])
-    assert r.path.stats["discarded_iterations"] == spent
+        spent += st.total_iterations
+    assert r.path.stats.discarded_iterations == spent
 
 
 def test_out_of_reach_traces_it_smaller():

@@ -65,5 +65,5 @@ def test_visibility_keeps_the_far_hand_in_sight(both):
     assert off.verified and on.verified, on.report.summary()
     assert on.report.metrics["visible_right"] > off.report.metrics["visible_right"] + 0.1
     assert on.report.metrics["visible_left"] >= off.report.metrics["visible_left"] - 1e-9
-    assert on.path.stats["sight_min_clearance_m"] > -2e-3
+    assert on.path.stats.avoidance.sight_min_clearance > -2e-3
     assert on.report.metrics["position_error_max_free_mm"] <= 1.0

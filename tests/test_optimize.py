@@ -7,7 +7,7 @@ from optgesture.cache import cache_dir
 from optgesture.errors import SolveError
 from optgesture.goals.goalset import GoalSet
 from optgesture.nlp.ik import solve_ik
-from optgesture.nlp.solve import optimize
+from optgesture.nlp.solve import Features, optimize
 from optgesture.nlp.structure import knot_map
 from optgesture.robot.model import load_robot
 from optgesture.spec.schema import OptimizationSpec
@@ -62,7 +62,7 @@ def test_reaches_reachable_goals(pr2, mode):
         acceptable_tolerance=1e-8,
     )
     path = optimize(pr2, goals, s)
-    assert path.stats["success"] and path.angles.shape == (6, pr2.nv)
+    assert path.stats.success and path.angles.shape == (6, pr2.nv)
     perr, aerr = tracking_errors(pr2, path.angles, goals, path.knot_of_tuple)
     assert perr.max() < 1e-3  # [m]
     if mode == "full":
@@ -101,7 +101,7 @@ def test_bounds_and_separation_hold_at_knots(pr2):
 def test_step_limit(pr2):
     goals = reachable_goals(pr2, 5, seed=2, spread=0.5)
     limit = np.full(pr2.nv, 0.05)
-    path = optimize(pr2, goals, OptimizationSpec(min_effector_distance=0.0), step_limit=limit)
+    path = optimize(pr2, goals, OptimizationSpec(min_effector_distance=0.0), Features(limit))
     assert np.abs(np.diff(path.angles, axis=0)).max() <= 0.05 + 1e-7
 
 
@@ -109,9 +109,9 @@ def test_failure_raises_with_stats(pr2):
     goals = reachable_goals(pr2, 4)
     with pytest.raises(SolveError) as info:
         optimize(pr2, goals, OptimizationSpec(max_iterations=2))
-    assert info.value.stats["iterations"] == 2
-    assert info.value.stats["status"] == "Maximum_Iterations_Exceeded"
-    assert not info.value.stats["success"]
+    assert info.value.stats.iterations == 2
+    assert info.value.stats.status == "Maximum_Iterations_Exceeded"
+    assert not info.value.stats.success
 
 
 def test_fewer_knots_than_tuples(pr2):
@@ -132,16 +132,16 @@ def test_compiled_matches_virtual_machine(pr2, tmp_path, monkeypatch):
     goals = reachable_goals(pr2, 2, seed=4)
     ref = optimize(pr2, goals, OptimizationSpec())
     jit = optimize(pr2, goals, OptimizationSpec(jit=True))
-    assert jit.stats["jit"] and not jit.stats["jit_cached"]
+    assert jit.stats.jit and not jit.stats.jit_cached
     assert len(list(tmp_path.glob("og_*.so"))) == 1
-    assert jit.stats["iterations"] == ref.stats["iterations"]
+    assert jit.stats.iterations == ref.stats.iterations
     assert np.allclose(jit.angles, ref.angles, atol=1e-8)
     # a new structure object with the same content: the library comes from the disk cache
     import optgesture.nlp.problem as problem
 
     problem._cached.cache_clear()
     again = optimize(pr2, goals, OptimizationSpec(jit=True))
-    assert again.stats["jit_cached"]
+    assert again.stats.jit_cached
     assert np.allclose(again.angles, ref.angles, atol=1e-8)
 
 

@@ -6,6 +6,7 @@ import yaml
 
 import optgesture
 from optgesture import pipeline
+from optgesture.io.trajectory import to_dict
 from optgesture.spec import load_spec
 
 from .utils import PROBLEMS
@@ -99,11 +100,12 @@ def test_rotated_mesh_object(tmp_path):
 
 
 def test_separation_attempts_are_recorded(box):
-    attempts = box.path.stats["attempts"]
+    attempts = box.path.stats.attempts
     assert 1 <= len(attempts) <= 3
-    assert box.path.stats["total_iterations"] == sum(a["iterations"] for a in attempts)
+    assert box.path.stats.total_iterations == sum(a.iterations for a in attempts)
+    assert to_dict(box)["solver"]["total_iterations"] == box.path.stats.total_iterations
     # the last attempt is the one that produced the trajectory
-    assert attempts[-1]["iterations"] == box.path.stats["iterations"]
+    assert attempts[-1].iterations == box.path.stats.iterations
 
 
 def test_solve_takes_a_mapping_too():

@@ -75,7 +75,7 @@ def test_verified(solved):
     result, doc = solved
     assert result.verified, result.report.summary()
     assert doc["verified"] is True and doc["verification"]["passed"] is True
-    assert result.path.stats["success"]
+    assert result.path.stats.success
 
 
 def test_limits_recomputed(solved):

@@ -22,15 +22,15 @@ def test_real_mesh_gesture_verifies(mesh, mode):
     r = optgesture.solve(spec_from_dict(spec, source=mesh.name))
     assert r.verified, r.report.summary()
     assert max(r.obj.mesh.extents) == pytest.approx(0.3)
-    attempts = r.path.stats["attempts"]
+    attempts = r.path.stats.attempts
     # a re-solve only ever widens the margin of what failed before it
     for before, after in zip(attempts, attempts[1:], strict=False):
-        if "effector_distance" in before["failed"]:
-            assert after["separation_margin"] > before["separation_margin"]
-        if "position_limits" in before["failed"]:
-            assert after["limit_margin"] > before["limit_margin"]
-        assert before["failed"]
-    assert not attempts[-1]["failed"]
+        if "effector_distance" in before.failed:
+            assert after.separation_margin > before.separation_margin
+        if "position_limits" in before.failed:
+            assert after.limit_margin > before.limit_margin
+        assert before.failed
+    assert not attempts[-1].failed
 
 
 def test_meshes_are_there():

@@ -26,8 +26,8 @@ def both():
 def test_sequential_verifies_and_avoids_the_first_arm(both):
     _, seq = both
     assert seq.verified, seq.report.summary()
-    assert seq.path.stats["planner"] == "sequential"
-    assert [a["effector"] for a in seq.path.stats["sequential"]] == ["left", "right"]
+    assert to_dict(seq)["solver"]["planner"] == "sequential"
+    assert [a.effector for a in seq.path.stats.sequential] == ["left", "right"]
     mesh = check_trajectory(seq.robot, seq.timed.times, seq.timed.positions, level="mesh")
     assert mesh.passed
 
@@ -62,7 +62,7 @@ def test_first_arm_is_kept_off_the_body():
     the elbow at 9 mm per rad, made the NLP infeasible)."""
     seq = solve("pr2_ball", "sequential")
     assert seq.verified, seq.report.summary()
-    assert seq.path.stats["collision_failure"] == ""
+    assert seq.path.stats.avoidance.failure == ""
     mesh = check_trajectory(seq.robot, seq.timed.times, seq.timed.positions, level="mesh")
     assert mesh.passed and mesh.minima["arm-body"].distance > 0
 
@@ -71,6 +71,6 @@ def test_a_failed_re_solve_is_reported_not_hidden():
     """On the torus the first arm leaves the second no room: the re-solve is infeasible, the
     last solution is kept, and verification fails it on the meshes."""
     seq = solve("pr2_torus", "sequential")
-    assert "Infeasible" in seq.path.stats["collision_failure"]
+    assert "Infeasible" in seq.path.stats.avoidance.failure
     assert not seq.verified
     assert "collisions" in [c.name for c in seq.report.failures]

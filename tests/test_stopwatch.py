@@ -73,7 +73,7 @@ def test_a_solve_records_every_stage_and_they_add_up_to_its_wall_time():
         assert st[name] > 0.0, name
     assert 0.5 * wall < sum(st.values()) <= wall
     # Ipopt's own time is part of the optimize stage
-    assert st["optimize"] >= r.path.stats["total_solve_time"]
+    assert st["optimize"] >= r.path.stats.total_solve_time
     off = optgesture.solve(
         spec_from_dict(_ball(verify={"collisions": "off"}), source="b.yaml", base_dir=PROBLEMS)
     )
@@ -85,10 +85,9 @@ def test_degraded_attempts_count_too():
     r = optgesture.solve(spec_from_dict(data, source="ball.yaml", base_dir=PROBLEMS))
     # over its 3.5 s budget: re-solved faster (fitting), then with fewer points (degrading)
     assert r.fit and r.degradation
-    assert r.path.stats["discarded_solve_time"] > 0.0
-    assert (
-        r.stage_times["optimize"]
-        >= r.path.stats["discarded_solve_time"] + (r.path.stats["total_solve_time"])
+    assert r.path.stats.discarded_solve_time > 0.0
+    assert r.stage_times["optimize"] >= r.path.stats.discarded_solve_time + (
+        r.path.stats.total_solve_time
     )
 
 

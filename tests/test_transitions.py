@@ -176,7 +176,7 @@ def test_traced_ball_phases_keep_off_the_ball_as_seen(traced_ball, phase):
 
 def test_a_guide_for_other_phase_knots_is_refused():
     from optgesture.goals.goalset import GoalSet
-    from optgesture.nlp.solve import optimize
+    from optgesture.nlp.solve import Features, optimize
     from optgesture.robot.model import load_robot
     from optgesture.spec.schema import OptimizationSpec
 
@@ -194,4 +194,4 @@ def test_a_guide_for_other_phase_knots_is_refused():
         1e4,
     )
     with pytest.raises(ValueError, match="phase_knots = 2"):
-        optimize(robot, goals, OptimizationSpec(phase_knots=2), phases=True, guide=guide)
+        optimize(robot, goals, OptimizationSpec(phase_knots=2), Features(phases=True, guide=guide))

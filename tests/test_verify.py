@@ -35,7 +35,7 @@ def run(r, times=None, Q=None, V=None, A=None, goals=None, target_times=None, **
         "orientation_tol_deg": None,
         "min_effector_distance": dmin_of(r),
         "requested_duration": None,
-        "separation_target": dmin_of(r) + r.path.stats["attempts"][-1]["separation_margin"],
+        "separation_target": dmin_of(r) + r.path.stats.attempts[-1].separation_margin,
     }
     args.update(kw)
     return verify(
@@ -150,7 +150,7 @@ def test_separation_allowance_only_for_close_pairs(base):
     rep = run(base)
     g = base.goals
     gap = np.linalg.norm(g.positions[:, 0] - g.positions[:, 1], axis=1)
-    sep = dmin_of(base) + base.path.stats["attempts"][-1]["separation_margin"]
+    sep = dmin_of(base) + base.path.stats.attempts[-1].separation_margin
     for t in rep.targets:
         close = gap[t["tuple"]] < sep
         assert t["constrained"] == close
@@ -163,7 +163,7 @@ def test_constrained_pair_shares_one_shortfall(base):
     what the separation explains) fails, though each error alone is within its tolerance."""
     g = base.goals
     gap = np.linalg.norm(g.positions[:, 0] - g.positions[:, 1], axis=1)
-    sep = dmin_of(base) + base.path.stats["attempts"][-1]["separation_margin"]
+    sep = dmin_of(base) + base.path.stats.attempts[-1].separation_margin
     m = int(np.argmin(gap))
     assert gap[m] < sep
     pos = g.positions.copy()

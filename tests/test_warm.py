@@ -86,7 +86,7 @@ def test_dependents_start_from_the_anchor_solution(warm, group):
     np.testing.assert_allclose(got["positions"], alone.timed.positions, atol=1e-9)
     # and it took fewer Ipopt iterations than from rest, to the same targets (within 0.05 mm)
     cold = solve(group[1].loaded())
-    assert rows["b"]["iterations"] < cold.path.stats["total_iterations"]
+    assert rows["b"]["iterations"] < cold.path.stats.total_iterations
     err = "position_error_mean_mm"
     assert abs(rows["b"][err] - cold.report.metrics[err]) < 0.05
 
@@ -137,7 +137,7 @@ def test_knots_files_are_checked():
 
 def test_initial_of_another_shape_is_not_used(group):
     result = solve(group[0].loaded(), initial=np.zeros((3, 2)))
-    assert result.verified and result.path.stats["attempts"][0]["warm_start"] == "rest"
+    assert result.verified and result.path.stats.attempts[0].warm_start == "rest"
 
 
 def test_sequential_planner_ignores_the_initial_guess(group):
@@ -145,7 +145,7 @@ def test_sequential_planner_ignores_the_initial_guess(group):
     cold = solve(loaded)
     given = solve(loaded, initial=cold.path.angles + 0.05)
     np.testing.assert_array_equal(cold.timed.positions, given.timed.positions)
-    assert given.path.stats["attempts"][0]["warm_start"] == "rest"  # it started from rest
+    assert given.path.stats.attempts[0].warm_start == "rest"  # it started from rest
 
 
 def test_a_failed_anchor_leaves_its_group_cold(group, tmp_path):

@@ -165,13 +165,12 @@ def _print_result(result) -> None:  # noqa: ANN001 - Result, imported lazily
 
     st, tm, m = result.path.stats, result.timed, result.report.metrics
     table = Table(title=f"{result.loaded.name} ({result.robot.name})", show_header=False)
-    attempts = st.get("attempts", [])
+    attempts = st.attempts or ()
     tries = f" in {len(attempts)} solves" if len(attempts) > 1 else ""
     table.add_row(
         "solver",
-        f"{st['status']}, {st.get('total_iterations', st['iterations'])} iterations{tries}, "
-        f"{1e3 * st.get('total_solve_time', st['solve_time']):.0f} ms "
-        f"(+{1e3 * st['build_time']:.0f} ms build)",
+        f"{st.status}, {st.total_iterations} iterations{tries}, "
+        f"{1e3 * st.total_solve_time:.0f} ms (+{1e3 * st.build_time:.0f} ms build)",
     )
     dur = f"{tm.duration:.3f} s (shortest feasible {tm.minimal_duration:.3f} s)"
     if not tm.duration_feasible:

@@ -137,7 +137,7 @@ def to_dict(result: Result, path: str | Path | None = None) -> dict[str, Any]:
                 "targets": targets,
             }
         )
-    st = result.path.stats
+    st = result.path.stats.to_dict()
     run_keys = (
         "solve_time",
         "build_time",

@@ -16,16 +16,16 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Callable
-from typing import Any
+from dataclasses import replace
 
 import numpy as np
 
 from optgesture.collision import collision_model
-from optgesture.collision.linearize import active_pairs, linearize
+from optgesture.collision.linearize import Linearization, active_pairs, linearize
 from optgesture.errors import SolveError
 from optgesture.goals.goalset import GoalSet
-from optgesture.nlp.solve import JointPath, optimize
-from optgesture.nlp.transitions import PhaseGuide
+from optgesture.nlp.solve import Features, JointPath, optimize
+from optgesture.nlp.stats import Avoidance, SolveStats
 from optgesture.robot.model import Robot
 from optgesture.spec.schema import OptimizationSpec
 
@@ -37,19 +37,15 @@ TOLERANCE = 1e-3  # [m] a linearized distance this far under the target still co
 TRUST_RADIUS = 0.3  # [rad] the most joint motion one re-solve is asked for, per constraint
 
 
-def avoid_collisions(
+def avoid_collisions(  # 8 parameters: the problem, its NLP's features, and what to avoid
     robot: Robot,
     goals: GoalSet,
     settings: OptimizationSpec,
     path: JointPath,
-    step_limit: np.ndarray | None = None,
-    midpoints: bool = False,
+    features: Features = Features(),  # noqa: B008 - frozen: one default shared is fine
     fixed: np.ndarray | None = None,
     pairs: np.ndarray | None = None,
-    image: Any = None,
-    phases: bool = False,
     extra: Callable[[np.ndarray], tuple[dict, float]] | None = None,
-    guide: PhaseGuide | None = None,
 ) -> JointPath:
     """Re-solve until the convex proxies keep ``target`` apart at knots and mid-knots.
 
@@ -58,22 +54,17 @@ def avoid_collisions(
         goals: the goal tuples.
         settings: the optimization settings (``collision_distance``: the target [m]).
         path: a solution without collision constraints (the warm start).
-        step_limit: as for :func:`optimize`.
-        midpoints: as for :func:`optimize`.
+        features: as for :func:`optimize` (with phases, the rest knots at both ends are held).
         fixed: as for :func:`optimize` (the sequential planner's held arms).
         pairs: the geometry pairs to keep apart (default: every active pair).
-        image: as for :func:`optimize` (the viewers' image-plane term).
-        phases: as for :func:`optimize` (the rest knots at both ends are held).
         extra: more rows to keep, re-linearized each iteration: ``extra(angles)`` returns
             ``(rows by key, worst)``, met when ``worst >= 0`` (the hands' lines of sight,
             :func:`optgesture.legibility.occlusion.sight_rows`).
-        guide: as for :func:`optimize` (the phases' guide).
 
     Returns:
-        The last solution. ``stats["iterations"]`` and ``stats["solve_time"]`` add up the
-        first solve and every re-solve (``collision_solve_*`` are the re-solves' share);
-        ``collision_iterations`` counts the re-solves; ``collision_min_distance_m`` is the
-        smallest linearized hull distance left [m].
+        The last solution. ``stats.iterations`` and ``stats.solve_time`` add up the first
+        solve and every re-solve; ``stats.avoidance`` has the re-solves' share, their count,
+        and the smallest linearized hull distance left [m].
 
     """
     model = collision_model(robot)
@@ -82,19 +73,12 @@ def avoid_collisions(
         return path
     target = settings.collision_distance
     rows: dict[tuple, tuple[int, np.ndarray, np.ndarray, float]] = {}
-    stats = dict(path.stats)
-    iterations, extra_time, extra_iter = 0, 0.0, 0
-    worst = np.inf
-    failed = ""
+    first, resolves, failed = path.stats, [], ""
+    worst, more_worst = np.inf, np.inf
     free = None if fixed is None else np.isnan(np.asarray(fixed, float)).any(axis=0)
-    held = np.zeros(len(path.angles), dtype=bool)  # knots the NLP cannot move: no rows there
-    if phases:
-        held[0] = held[-1] = True
-    if fixed is not None:
-        held |= np.isfinite(np.asarray(fixed, float)).all(axis=1)
+    held = _held_knots(len(path.angles), features.phases, fixed)
     for _ in range(MAX_ITERATIONS + 1):
         X = path.angles
-        K = len(X)
         samples = np.vstack([X, 0.5 * (X[:-1] + X[1:])])
         lins = (
             linearize(robot, model, samples, target + ACTIVATION, pairs=pairs) if len(pairs) else []
@@ -102,61 +86,103 @@ def avoid_collisions(
         worst = min((lin.distance for lin in lins), default=np.inf)
         more, more_worst = extra(X) if extra is not None else ({}, np.inf)
         met = worst >= target - TOLERANCE and more_worst >= -TOLERANCE
-        if met or iterations == MAX_ITERATIONS:
+        if met or len(resolves) == MAX_ITERATIONS:
             break
         rows.update({("extra", *key): row for key, row in more.items()})
-        for lin in lins:
-            s = lin.sample
-            if (s < K and held[s]) or (s >= K and held[s - K] and held[s - K + 1]):
-                continue
-            if s < K:
-                k = min(s, K - 2)
-                wa, wb = (1.0, 0.0) if s < K - 1 else (0.0, 1.0)
-            else:
-                k, wa, wb = s - K, 0.5, 0.5
-            # trust region: ask no more than a step of TRUST_RADIUS along the gradient
-            g = lin.gradient if free is None else lin.gradient * free
-            need = min(target - lin.distance, TRUST_RADIUS * float(np.linalg.norm(g)))
-            lower = need + float(lin.gradient @ samples[s])
-            rows[(k, wa, lin.pair)] = (k, wa * lin.gradient, wb * lin.gradient, lower)
+        rows.update(_trust_rows(lins, samples, held, free, target))
         try:
-            path = optimize(
-                robot,
-                goals,
-                settings,
-                step_limit=step_limit,
-                midpoints=midpoints,
-                initial=X,
-                linear_rows=list(rows.values()),
-                fixed=fixed,
-                image=image,
-                phases=phases,
-                guide=guide,
-            )
+            path = optimize(robot, goals, settings, features, X, list(rows.values()), fixed)
         except SolveError as exc:  # keep the last solution: verification judges it
-            log.warning("collision re-solve %d failed (%s); keeping the last", iterations + 1, exc)
+            log.warning(
+                "collision re-solve %d failed (%s); keeping the last", len(resolves) + 1, exc
+            )
             failed = str(exc)
             break
-        iterations += 1
-        extra_time += path.stats["solve_time"]
-        extra_iter += path.stats["iterations"]
+        resolves.append(path.stats)
         log.info(
             "collision iteration %d: closest proxies %.1f mm, sight lines %.1f mm",
-            iterations,
+            len(resolves),
             1e3 * worst,
             1e3 * more_worst,
         )
-    first_time, first_iter = stats["solve_time"], stats["iterations"]
-    first_guess = stats.get("warm_start")
-    stats.update(path.stats)  # status and objective of the last solve
-    stats["warm_start"] = first_guess  # the re-solves start from the last solution
-    stats["collision_iterations"] = iterations
-    stats["collision_failure"] = failed
-    if extra is not None:
-        stats["sight_min_clearance_m"] = float(more_worst)
-    stats["collision_min_distance_m"] = float(worst)
-    stats["collision_solve_time"] = extra_time
-    stats["collision_solve_iterations"] = extra_iter
-    stats["solve_time"] = first_time + extra_time  # the whole attempt, re-solves included
-    stats["iterations"] = first_iter + extra_iter
+    sight = float(more_worst) if extra is not None else None
+    stats = _with_avoidance(first, path.stats, resolves, failed, float(worst), sight)
     return JointPath(path.angles, path.knot_of_tuple, stats)
+
+
+def _with_avoidance(
+    first: SolveStats,
+    last: SolveStats,
+    resolves: list[SolveStats],
+    failure: str,
+    worst: float,
+    sight: float | None,
+) -> SolveStats:
+    """The statistics of the whole avoidance: the last solve's, its work summed.
+
+    Args:
+        first: the first solve's (without collision rows).
+        last: the last solve's (the first's, without re-solves).
+        resolves: each converged re-solve's.
+        failure: the failed re-solve's message, or "".
+        worst: the least linearized convex-proxy distance left [m].
+        sight: the least sight-line clearance left [m], or None (no sight rows).
+
+    """
+    avoidance = Avoidance(
+        iterations=len(resolves),
+        failure=failure,
+        sight_min_clearance=sight,
+        min_distance=worst,
+        solve_time=sum((st.solve_time for st in resolves), 0.0),
+        solve_iterations=sum(st.iterations for st in resolves),
+    )
+    return replace(
+        last,  # status and objective of the last solve
+        warm_start=first.warm_start,  # the re-solves start from the last solution
+        avoidance=avoidance,
+        solve_time=first.solve_time + avoidance.solve_time,  # the whole attempt
+        iterations=first.iterations + avoidance.solve_iterations,
+    )
+
+
+def _held_knots(K: int, phases: bool, fixed: np.ndarray | None) -> np.ndarray:
+    """(K,) the knots the NLP cannot move (no rows there): the phases' rest knots, the held."""
+    held = np.zeros(K, dtype=bool)
+    if phases:
+        held[0] = held[-1] = True
+    if fixed is not None:
+        held |= np.isfinite(np.asarray(fixed, float)).all(axis=1)
+    return held
+
+
+def _trust_rows(
+    lins: list[Linearization],
+    samples: np.ndarray,
+    held: np.ndarray,
+    free: np.ndarray | None,
+    target: float,
+) -> dict[tuple, tuple[int, np.ndarray, np.ndarray, float]]:
+    """The linear rows of the linearized distances, by (segment, weight, pair).
+
+    A knot's row is on the segment it starts (the last knot's, on the one it ends), a
+    mid-knot's on its segment, half on each end; none where the NLP cannot move the sample.
+    Trust region: a row asks no more than a step of :data:`TRUST_RADIUS` along its gradient
+    (``free`` masks the joints the NLP may move).
+    """
+    K = len(held)
+    rows = {}
+    for lin in lins:
+        s = lin.sample
+        if (s < K and held[s]) or (s >= K and held[s - K] and held[s - K + 1]):
+            continue
+        if s < K:
+            k = min(s, K - 2)
+            wa, wb = (1.0, 0.0) if s < K - 1 else (0.0, 1.0)
+        else:
+            k, wa, wb = s - K, 0.5, 0.5
+        g = lin.gradient if free is None else lin.gradient * free
+        need = min(target - lin.distance, TRUST_RADIUS * float(np.linalg.norm(g)))
+        lower = need + float(lin.gradient @ samples[s])
+        rows[(k, wa, lin.pair)] = (k, wa * lin.gradient, wb * lin.gradient, lower)
+    return rows

@@ -10,7 +10,7 @@ verified the same way.
 
 from __future__ import annotations
 
-from typing import Any
+from dataclasses import replace
 
 import numpy as np
 
@@ -19,8 +19,8 @@ from optgesture.collision.geometry import BODY
 from optgesture.collision.linearize import pairs_of_arm
 from optgesture.goals.goalset import GoalSet
 from optgesture.nlp.avoid import avoid_collisions
-from optgesture.nlp.solve import JointPath, knot_layout, optimize
-from optgesture.nlp.transitions import PhaseGuide
+from optgesture.nlp.solve import Features, JointPath, knot_layout, optimize
+from optgesture.nlp.stats import ArmSolve
 from optgesture.robot.model import Robot
 from optgesture.spec.schema import OptimizationSpec
 
@@ -29,24 +29,28 @@ def plan_sequential(
     robot: Robot,
     goals: GoalSet,
     settings: OptimizationSpec,
-    step_limit: np.ndarray | None = None,
-    midpoints: bool = False,
+    features: Features = Features(),  # noqa: B008 - frozen: one default shared is fine
     initial: np.ndarray | None = None,
     avoid: bool = True,
-    image: Any = None,
-    phases: bool = False,
-    guide: PhaseGuide | None = None,
 ) -> JointPath:
     """Plan the arms one after the other (see the module docstring).
 
+    Args:
+        robot: the robot.
+        goals: the goal tuples.
+        settings: the optimization settings.
+        features: as for :func:`optgesture.nlp.solve.optimize`.
+        initial: (K, nv) the knots the arms not yet planned are held at [rad] (default: rest).
+        avoid: keep each arm off the body and the arms planned before it.
+
     Returns:
-        The joint path of all arms; ``stats["sequential"]`` lists each arm's iterations and
-        solve time [s]; ``iterations`` and ``solve_time`` are their sums.
+        The joint path of all arms; ``stats.sequential`` lists each arm's iterations and
+        solve time [s]; ``stats.iterations`` and ``stats.solve_time`` are their sums.
 
     """
-    K, _, _ = knot_layout(settings, goals.n_tuples, phases)
+    K, _, _ = knot_layout(settings, goals.n_tuples, features.phases)
     X = np.tile(robot.rest, (K, 1)) if initial is None else np.array(initial, float)
-    per_arm = []
+    per_arm: list[ArmSolve] = []
     path = None
     for e, joints in enumerate(robot.effector_joints):
         fixed = X.copy()
@@ -56,46 +60,22 @@ def plan_sequential(
             opt = settings.model_copy(
                 update={"min_effector_distance": 0.0, "separation_margin": 0.0}
             )
-        path = optimize(
-            robot,
-            goals,
-            opt,
-            step_limit=step_limit,
-            midpoints=midpoints,
-            initial=X,
-            fixed=fixed,
-            image=image,
-            phases=phases,
-            guide=guide,
-        )
+        path = optimize(robot, goals, opt, features, initial=X, fixed=fixed)
         if avoid:
             arm = robot.effector_names[e]
             against = {BODY, *robot.effector_names[:e]}
-            path = avoid_collisions(
-                robot,
-                goals,
-                opt,
-                path,
-                step_limit=step_limit,
-                midpoints=midpoints,
-                fixed=fixed,
-                pairs=pairs_of_arm(collision_model(robot), arm, against),
-                image=image,
-                phases=phases,
-                guide=guide,
-            )
+            pairs = pairs_of_arm(collision_model(robot), arm, against)
+            path = avoid_collisions(robot, goals, opt, path, features, fixed, pairs)
         X = path.angles.copy()
         per_arm.append(
-            {
-                "effector": robot.effector_names[e],
-                "iterations": path.stats["iterations"],
-                "solve_time": path.stats["solve_time"],
-            }
+            ArmSolve(robot.effector_names[e], path.stats.iterations, path.stats.solve_time)
         )
-    stats = dict(path.stats)
-    stats["planner"] = "sequential"
-    stats["warm_start"] = "rest" if initial is None else "given"  # the arms' own are "given"
-    stats["sequential"] = per_arm
-    stats["iterations"] = sum(a["iterations"] for a in per_arm)
-    stats["solve_time"] = sum(a["solve_time"] for a in per_arm)
+    assert path is not None  # a robot has at least one arm
+    stats = replace(
+        path.stats,
+        warm_start="rest" if initial is None else "given",  # the arms' own are "given"
+        sequential=tuple(per_arm),
+        iterations=sum(a.iterations for a in per_arm),
+        solve_time=sum(a.solve_time for a in per_arm),
+    )
     return JointPath(X, path.knot_of_tuple, stats)
