@@ -17,6 +17,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Callable
 from dataclasses import replace
+from typing import Any
 
 import numpy as np
 
@@ -24,6 +25,7 @@ from optgesture.collision import collision_model
 from optgesture.collision.linearize import Linearization, active_pairs, linearize
 from optgesture.errors import SolveError
 from optgesture.goals.goalset import GoalSet
+from optgesture.nlp.bounds import Row
 from optgesture.nlp.solve import Features, JointPath, optimize
 from optgesture.nlp.stats import Avoidance, SolveStats
 from optgesture.robot.model import Robot
@@ -45,7 +47,7 @@ def avoid_collisions(  # 8 parameters: the problem, its NLP's features, and what
     features: Features = Features(),  # noqa: B008 - frozen: one default shared is fine
     fixed: np.ndarray | None = None,
     pairs: np.ndarray | None = None,
-    extra: Callable[[np.ndarray], tuple[dict, float]] | None = None,
+    extra: Callable[[np.ndarray], tuple[dict[tuple[Any, ...], Row], float]] | None = None,
 ) -> JointPath:
     """Re-solve until the convex proxies keep ``target`` apart at knots and mid-knots.
 
@@ -72,8 +74,9 @@ def avoid_collisions(  # 8 parameters: the problem, its NLP's features, and what
     if not len(pairs) and extra is None:
         return path
     target = settings.collision_distance
-    rows: dict[tuple, tuple[int, np.ndarray, np.ndarray, float]] = {}
-    first, resolves, failed = path.stats, [], ""
+    rows: dict[tuple[Any, ...], Row] = {}
+    first, failed = path.stats, ""
+    resolves: list[SolveStats] = []
     worst, more_worst = np.inf, np.inf
     free = None if fixed is None else np.isnan(np.asarray(fixed, float)).any(axis=0)
     held = _held_knots(len(path.angles), features.phases, fixed)
@@ -162,7 +165,7 @@ def _trust_rows(
     held: np.ndarray,
     free: np.ndarray | None,
     target: float,
-) -> dict[tuple, tuple[int, np.ndarray, np.ndarray, float]]:
+) -> dict[tuple[Any, ...], Row]:
     """The linear rows of the linearized distances, by (segment, weight, pair).
 
     A knot's row is on the segment it starts (the last knot's, on the one it ends), a
@@ -171,7 +174,7 @@ def _trust_rows(
     (``free`` masks the joints the NLP may move).
     """
     K = len(held)
-    rows = {}
+    rows: dict[tuple[Any, ...], Row] = {}
     for lin in lins:
         s = lin.sample
         if (s < K and held[s]) or (s >= K and held[s - K] and held[s - K + 1]):

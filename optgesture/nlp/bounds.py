@@ -13,10 +13,12 @@ from optgesture.spec.schema import OptimizationSpec
 
 #: linear constraint slots per knot segment for the linearized collision distances
 COLLISION_SLOTS = 4
+#: a linearized collision row ``(segment k, a, b, lower)``: ``a . theta_k + b . theta_k+1 >= lower``
+Row = tuple[int, np.ndarray, np.ndarray, float]
 
 
 def collision_slots(
-    rows: list[tuple[int, np.ndarray, np.ndarray, float]], S: int, K: int, nv: int, X0: np.ndarray
+    rows: list[Row], S: int, K: int, nv: int, X0: np.ndarray
 ) -> tuple[np.ndarray, np.ndarray]:
     """The collision slots' parameters ``a, b`` (2 nv, S (K-1)) and lower bounds (S, K-1).
 
@@ -25,7 +27,7 @@ def collision_slots(
     """
     P = np.zeros((2 * nv, S * (K - 1)))
     lb = np.full((S, K - 1), -np.inf)
-    by_segment: dict[int, list] = {}
+    by_segment: dict[int, list[tuple[float, np.ndarray, np.ndarray, float]]] = {}
     for k, a, b, lower in rows:
         slack = float(a @ X0[k] + b @ X0[k + 1] - lower)
         by_segment.setdefault(k, []).append((slack, a, b, lower))
@@ -46,7 +48,7 @@ def step_bounds(step_limit: np.ndarray | None, K: int, lead: int, nv: int) -> np
     rows = np.tile(np.asarray(step_limit, float), (K - 1, 1))
     if lead:
         rows[:lead] = rows[K - 1 - lead :] = np.inf
-    return rows.T
+    return np.asarray(rows.T)
 
 
 def joint_bounds(
@@ -68,7 +70,7 @@ def joint_bounds(
             held = np.where(np.isfinite(held), held, np.asarray(fixed, float))
         fixed = held
     if fixed is not None:
-        held = np.asarray(fixed, float).ravel()
-        mask = np.isfinite(held)
-        lbx[mask] = ubx[mask] = held[mask]
+        flat = np.asarray(fixed, float).ravel()
+        mask = np.isfinite(flat)
+        lbx[mask] = ubx[mask] = flat[mask]
     return lbx, ubx

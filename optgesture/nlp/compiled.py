@@ -28,6 +28,7 @@ import tempfile
 from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
+from typing import Any
 
 import casadi as ca
 
@@ -62,7 +63,7 @@ def derivative_functions(x: ca.SX, p: ca.SX, f: ca.SX, g: ca.SX) -> list[ca.Func
 
 
 def compiled_solver(
-    name: str, x: ca.SX, p: ca.SX, f: ca.SX, g: ca.SX, ipopt: dict
+    name: str, x: ca.SX, p: ca.SX, f: ca.SX, g: ca.SX, ipopt: dict[str, Any]
 ) -> tuple[ca.Function, bool]:
     """An Ipopt solver whose oracle functions are compiled C, built or loaded from the cache.
 
@@ -72,7 +73,7 @@ def compiled_solver(
     """
     funs = derivative_functions(x, p, f, g)
     key = hashlib.sha256(
-        "\n".join([ca.__version__, " ".join(FLAGS), funs[0].serialize()]).encode()
+        "\n".join([ca.__version__, " ".join(FLAGS), funs[0].serialize()]).encode()  # type: ignore[attr-defined]
     ).hexdigest()[:24]
     folder = private_cache_dir()
     lib = folder / f"og_{key}.so"
@@ -83,7 +84,7 @@ def compiled_solver(
             if not cached:
                 _compile(funs, key, folder, lib)
     ext = [ca.external(n, str(lib)) for n in NAMES]
-    opts = {
+    opts: dict[str, Any] = {
         "print_time": False,
         "no_nlp_grad": True,  # nlp_grad would need derivatives of the external nlp function
         "calc_lam_p": False,

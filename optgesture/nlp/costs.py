@@ -26,7 +26,7 @@ def _orientation_error(R: ca.SX, target: ca.SX, axis: np.ndarray, mode: str) -> 
 def tracking(ctx: Context) -> CostTerm:
     """Each hand at its goal positions: the mean squared distance [m^2]."""
     n, P_pos = ctx.structure.n_effectors, ctx.params["positions"]
-    err = 0
+    err: ca.SX | float = 0
     for m, k in enumerate(ctx.structure.knot_of_tuple):
         for e in range(n):
             d = ctx.knot_hands[k][2 * e] - P_pos[:, m * n + e]
@@ -40,7 +40,7 @@ def orientation(ctx: Context) -> CostTerm | None:
     if mode == "none":
         return None
     P_ori = ctx.params["orientations"]
-    err = 0
+    err: ca.SX | float = 0
     for m, k in enumerate(ctx.structure.knot_of_tuple):
         for e in range(n):
             R = ctx.knot_hands[k][2 * e + 1]
@@ -84,7 +84,8 @@ def image_plane(ctx: Context) -> CostTerm | None:
         return None
     K, n, p = s.knots, s.n_effectors, ctx.params
     n_goals = s.n_tuples * n
-    img, chord = 0, 0
+    img: ca.SX | float = 0
+    chord: ca.SX | float = 0
     for m, k in enumerate(s.knot_of_tuple):
         for e in range(n):
             d = ctx.knot_hands[k][2 * e] - p["positions"][:, m * n + e]
@@ -110,7 +111,7 @@ def phase_guide(ctx: Context) -> CostTerm | None:
         return None
     n, G = s.n_effectors, 2 * s.phase_guide
     points = ctx.params["guide_points"]
-    guide = 0
+    guide: ca.SX | float = 0
     last = s.knot_of_tuple[-1]
     for phase in range(2):
         for j in range(G):

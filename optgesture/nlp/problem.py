@@ -12,7 +12,7 @@ import functools
 import logging
 import time
 from dataclasses import dataclass
-from typing import Protocol
+from typing import Any, Protocol
 
 import casadi as ca
 import numpy as np
@@ -123,7 +123,9 @@ class Transcription:
         return out[0], out[1]
 
 
-def build(robot: Robot, structure: Structure, options: dict | None = None) -> Transcription:
+def build(
+    robot: Robot, structure: Structure, options: dict[str, Any] | None = None
+) -> Transcription:
     """Build the NLP and its Ipopt solver for a structure: the assembly of its named terms.
 
     The objective adds :data:`optgesture.nlp.costs.COSTS` in order, the constraint vector
@@ -153,7 +155,7 @@ def build(robot: Robot, structure: Structure, options: dict | None = None) -> Tr
         solver, cached = compiled_solver("gesture", x, P, J, g, ipopt)
     else:
         nlp = {"x": x, "p": P, "f": J, "g": g}
-        opts = {"expand": True, "print_time": False, "ipopt": ipopt}
+        opts: dict[str, Any] = {"expand": True, "print_time": False, "ipopt": ipopt}
         solver = ca.nlpsol("gesture", "ipopt", nlp, opts)
     dt = time.perf_counter() - t0
     K, M, n = structure.knots, structure.n_tuples, structure.n_effectors
@@ -164,7 +166,7 @@ def build(robot: Robot, structure: Structure, options: dict | None = None) -> Tr
 
 
 @functools.lru_cache(maxsize=32)
-def _cached(robot: Robot, structure: Structure, opts: tuple) -> Transcription:
+def _cached(robot: Robot, structure: Structure, opts: tuple[tuple[str, Any], ...]) -> Transcription:
     return build(robot, structure, dict(opts))
 
 
@@ -174,7 +176,7 @@ def solvers_built() -> int:
 
 
 def get_transcription(
-    robot: Robot, structure: Structure, options: dict | None = None
+    robot: Robot, structure: Structure, options: dict[str, Any] | None = None
 ) -> Transcription:
     """The NLP for a structure, built once and reused (an in-process cache of 32 solvers)."""
     return _cached(robot, structure, tuple(sorted((options or {}).items())))
@@ -240,8 +242,8 @@ def goal_blocks(
     pos = np.asarray(positions, float).reshape(M * n, 3).T
     if tr.structure.orientation == "full":
         # column-major flattening of each 3x3, matching ca.reshape(target, 3, 3)
-        ori = np.asarray(orientations, float).reshape(M * n, 3, 3).transpose(0, 2, 1)
-        ori = ori.reshape(M * n, 9).T
+        rot = np.asarray(orientations, float).reshape(M * n, 3, 3).transpose(0, 2, 1)
+        ori = rot.reshape(M * n, 9).T
     elif tr.structure.orientation == "axis":
         ori = np.asarray(orientations, float).reshape(M * n, 3).T
     else:

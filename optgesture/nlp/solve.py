@@ -15,7 +15,7 @@ import numpy as np
 
 from optgesture.errors import SolveError
 from optgesture.goals.goalset import GoalSet
-from optgesture.nlp.bounds import COLLISION_SLOTS, collision_slots, joint_bounds, step_bounds
+from optgesture.nlp.bounds import COLLISION_SLOTS, Row, collision_slots, joint_bounds, step_bounds
 from optgesture.nlp.ik import solve_ik
 from optgesture.nlp.problem import (
     ImageData,
@@ -79,7 +79,9 @@ def initial_guess(
     return X, time.perf_counter() - t0
 
 
-def knot_layout(settings: OptimizationSpec, n_tuples: int, phases: bool) -> tuple[int, int, tuple]:
+def knot_layout(
+    settings: OptimizationSpec, n_tuples: int, phases: bool
+) -> tuple[int, int, tuple[int, ...]]:
     """The knots of a problem: ``(K_total, first stroke knot, knot_of_tuple)``.
 
     Without phases the stroke's knots are all the knots. With them, the preparation (the
@@ -122,7 +124,7 @@ def optimize(
     settings: OptimizationSpec,
     features: Features = Features(),  # noqa: B008 - frozen: one default shared is fine
     initial: np.ndarray | None = None,
-    linear_rows: list[tuple[int, np.ndarray, np.ndarray, float]] | None = None,
+    linear_rows: list[Row] | None = None,
     fixed: np.ndarray | None = None,
 ) -> JointPath:
     """Solve one multi-arm trajectory optimization.

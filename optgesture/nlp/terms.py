@@ -12,6 +12,7 @@ layout, whose bounds a solve may give by name.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import cast
 
 import casadi as ca
 
@@ -111,8 +112,8 @@ def context(robot: Robot, structure: Structure, params: dict[str, ca.SX]) -> Con
     K, n = structure.knots, structure.n_effectors
     fk = fk_function(robot.model, robot.effector_frame_ids, robot.base_frame_id)
     X = ca.SX.sym("theta", robot.nv, K)
-    knot_hands = [fk(X[:, k]) for k in range(K)]
-    mid_hands = []
+    knot_hands = [cast(Hands, fk(X[:, k])) for k in range(K)]
+    mid_hands: list[Hands] = []
     if (n > 1 and structure.midpoints) or structure.image_chords:
-        mid_hands = [fk(0.5 * (X[:, k] + X[:, k + 1])) for k in range(K - 1)]
+        mid_hands = [cast(Hands, fk(0.5 * (X[:, k] + X[:, k + 1]))) for k in range(K - 1)]
     return Context(robot, structure, X, params, fk, knot_hands, mid_hands)

@@ -58,7 +58,7 @@ class PhaseGuide:
     @property
     def phase_knots(self) -> int:
         """The free knots P per phase the guide is for."""
-        return self.points.shape[1] // 2
+        return int(self.points.shape[1] // 2)
 
 
 def guide_line(
@@ -116,7 +116,7 @@ def guide_line(
     f = np.asarray(fractions, float)
     xy = np.column_stack([np.interp(f, s, poly[:, 0]), np.interp(f, s, poly[:, 1])])
     d = depth[0] + f * (depth[1] - depth[0])
-    return centre + xy @ basis[:2] + d[:, None] * basis[2]
+    return np.asarray(centre + xy @ basis[:2] + d[:, None] * basis[2])
 
 
 def grown_silhouette(
