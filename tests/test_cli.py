@@ -11,8 +11,7 @@ from rich.console import Console
 from typer.testing import CliRunner
 
 import optgesture
-from optgesture import cli
-from optgesture.cli import app
+from optgesture.cli import app, common
 from tests.utils import BAD_INPUTS, PROBLEMS, ROOT, BadInput, is_one_line, write_yaml
 
 REFERENCE = PROBLEMS / "pr2_ball.yaml"
@@ -23,8 +22,8 @@ ANSI = re.compile(r"\x1b\[[0-9;?]*[a-zA-Z]")
 def plain_consoles():
     """The CLI's consoles as for a pipe, even when FORCE_COLOR asks rich for a terminal."""
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(cli, "out", Console(force_terminal=False, no_color=True))
-        mp.setattr(cli, "err", Console(stderr=True, force_terminal=False, no_color=True))
+        mp.setattr(common, "out", Console(force_terminal=False, no_color=True))
+        mp.setattr(common, "err", Console(stderr=True, force_terminal=False, no_color=True))
         yield
 
 
@@ -258,6 +257,44 @@ def test_solve_not_converging_exits_1_and_writes_nothing(tmp_path):
     assert not out.exists() or list(out.iterdir()) == []
 
 
+# --- start-up: the light verbs import no heavy library ---------------------------------------
+
+HEAVY = ("pinocchio", "coal", "trimesh", "casadi")
+V1_TRAJECTORY = ROOT / "tests" / "data" / "trajectories" / "pr2_ball_fast_v1.json"
+
+
+def imported(*args: str) -> set[str]:
+    """The modules ``python -m optgesture ARGS`` imports (read from ``-X importtime``)."""
+    env = {k: v for k, v in os.environ.items() if k not in ("FORCE_COLOR", "COLUMNS")}
+    env["PYTHONPATH"] = str(ROOT)
+    run = subprocess.run(
+        [sys.executable, "-X", "importtime", "-m", "optgesture", *args],
+        cwd=ROOT,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert run.returncode == 0, run.stderr[-2000:]
+    lines = [line for line in run.stderr.splitlines() if line.startswith("import time:")]
+    return {line.rsplit("|", 1)[-1].strip() for line in lines[1:]}  # [0]: the header
+
+
+@pytest.mark.parametrize("args", [["--help"], ["schema"], ["info", V1_TRAJECTORY]], ids=str)
+def test_light_verbs_import_no_heavy_library(args):
+    modules = imported(*map(str, args))
+    assert "optgesture.cli" in modules  # the reading works
+    assert not {m.split(".")[0] for m in modules} & set(HEAVY), sorted(
+        m for m in modules if m.split(".")[0] in HEAVY
+    )[:5]
+
+
+def test_a_solving_verb_imports_them():
+    """The reading sees the heavy libraries where a verb does import them."""
+    modules = imported("validate", str(REFERENCE))
+    assert set(HEAVY) <= {m.split(".")[0] for m in modules}
+
+
 # --- schema and version ---------------------------------------------------------------------
 
 
@@ -273,6 +310,20 @@ def test_schema_to_stdout():
     result = invoke("schema")
     assert result.exit_code == 0
     assert json.loads(result.stdout) == optgesture.json_schema()
+
+
+def test_schema_on_a_terminal_is_highlighted(monkeypatch):
+    monkeypatch.setattr(common, "out", Console(force_terminal=True, width=100))
+    result = invoke("schema")
+    assert result.exit_code == 0
+    assert "\x1b[" in result.stdout  # rich's colours
+    assert json.loads(ANSI.sub("", result.stdout)) == optgesture.json_schema()
+
+
+def test_schema_through_a_pipe_is_the_json_text():
+    run = run_module("schema")
+    assert run.returncode == 0, run.stderr
+    assert run.stdout == json.dumps(optgesture.json_schema(), indent=2) + "\n"
 
 
 def test_schema_into_missing_folder(tmp_path):
@@ -312,7 +363,7 @@ def test_toppra_warnings_are_shown_only_when_debugging(verbose, shown, capsys):
     saved = root.handlers[:], root.level, toppra.level
     try:
         root.handlers.clear()
-        cli._setup_logging(verbose)
+        common.setup_logging(verbose)
         logging.getLogger("toppra.algorithm").warning("A numerical error occurs: test")
         logging.getLogger("toppra.algorithm").error("a toppra error: test")
         logging.getLogger("optgesture.timing.retime").warning("an optgesture warning: test")

@@ -13,9 +13,8 @@ import yaml
 from rich.console import Console
 from typer.testing import CliRunner
 
-from optgesture import cli
 from optgesture.batch import read_index
-from optgesture.cli import app
+from optgesture.cli import app, common
 from optgesture.spec.load import read_yaml
 from tests.utils import PROBLEMS, ROOT, is_one_line, write_yaml
 
@@ -26,8 +25,8 @@ ANSI = re.compile(r"\x1b\[[0-9;?]*[a-zA-Z]")
 @pytest.fixture(scope="module", autouse=True)
 def plain_consoles():
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(cli, "out", Console(force_terminal=False, no_color=True, width=200))
-        mp.setattr(cli, "err", Console(stderr=True, force_terminal=False, no_color=True))
+        mp.setattr(common, "out", Console(force_terminal=False, no_color=True, width=200))
+        mp.setattr(common, "err", Console(stderr=True, force_terminal=False, no_color=True))
         yield
 
 

@@ -6,7 +6,7 @@ import re
 import pytest
 
 import optgesture
-from optgesture import cli
+from optgesture.cli.summary import print_result
 from optgesture.io.trajectory import read_trajectory, to_dict, write_trajectory
 from optgesture.robot.model import load_robot
 from optgesture.say import choose, gesture_spec
@@ -101,7 +101,7 @@ def test_a_stroke_a_little_over_its_budget_is_timed_faster(say_ball, unfitted, t
     doc = read_trajectory(path)
     assert steps_from(doc, str(path)) == r.fit
     assert doc["fit"]["summary"] == summary(r.fit, r.schedule)
-    cli._print_result(r)  # the CLI's summary: a row per step and the one-line fit
+    print_result(r)  # the CLI's summary: a row per step and the one-line fit
     rows = capsys.readouterr().out
     assert re.search(r"fitted\s+│ faster: stroke", rows) and re.search(r"fit\s+│ fitted: ", rows)
 

@@ -10,6 +10,7 @@ from rich.console import Console
 from typer.testing import CliRunner
 
 from optgesture import cli
+from optgesture.cli import common
 from optgesture.errors import SpecError
 from optgesture.legibility.candidates import Candidate, Candidates, shape_candidates
 from optgesture.legibility.reading import reading_metrics, viewer_reading
@@ -161,8 +162,8 @@ def solved(tmp_path_factory):
     spec = folder / "ball.yaml"
     spec.write_text(yaml.safe_dump(data))
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(cli, "out", Console(force_terminal=False, no_color=True, width=200))
-        mp.setattr(cli, "err", Console(stderr=True, force_terminal=False, no_color=True))
+        mp.setattr(common, "out", Console(force_terminal=False, no_color=True, width=200))
+        mp.setattr(common, "err", Console(stderr=True, force_terminal=False, no_color=True))
         result = CliRunner().invoke(cli.app, ["solve", str(spec), "-o", str(folder / "out")])
     return result, folder / "out"
 

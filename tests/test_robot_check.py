@@ -8,8 +8,7 @@ import yaml
 from rich.console import Console
 from typer.testing import CliRunner
 
-from optgesture import cli
-from optgesture.cli import app
+from optgesture.cli import app, common
 from optgesture.optimize.ik import solve_ik
 from optgesture.robot.check import check_robot
 from optgesture.robot.config import ROBOTS_DIR
@@ -100,8 +99,8 @@ def test_a_urdf_nobody_configured():
 
 @pytest.fixture
 def plain(monkeypatch):
-    monkeypatch.setattr(cli, "out", Console(force_terminal=False, no_color=True, width=200))
-    monkeypatch.setattr(cli, "err", Console(stderr=True, force_terminal=False, no_color=True))
+    monkeypatch.setattr(common, "out", Console(force_terminal=False, no_color=True, width=200))
+    monkeypatch.setattr(common, "err", Console(stderr=True, force_terminal=False, no_color=True))
 
 
 def _invoke(*args):

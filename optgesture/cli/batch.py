@@ -6,7 +6,7 @@ import os
 import signal
 import threading
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.markup import escape
@@ -20,9 +20,18 @@ from rich.progress import (
 )
 from rich.table import Table
 
-import optgesture.cli as _cli
-from optgesture.cli import EXIT_FAILED, Verbose, _bad_input, _setup_logging, app
+from optgesture.cli import common
+from optgesture.cli.common import EXIT_FAILED, Verbose, app, bad_input, setup_logging
 from optgesture.errors import OptGestureError
+
+if TYPE_CHECKING:
+    from collections.abc import Callable
+
+    from optgesture.batch.backends import Backend
+    from optgesture.batch.runner import Summary
+    from optgesture.batch.sweep import Job
+    from optgesture.batch.worker import Outcome
+    from optgesture.io.lock import FolderLock
 
 Jobs = Annotated[
     int | None,
@@ -35,7 +44,7 @@ def _default_jobs() -> int:
 
 
 @app.command()
-def batch(
+def batch(  # 12 parameters: typer reads the verb's flags from its signature
     specs: Annotated[
         list[str], typer.Argument(help="Spec or sweep files, folders or glob patterns.")
     ],
@@ -77,45 +86,73 @@ def batch(
     the batch. Exit 0 when every problem verified, 1 when some did not or when nothing more
     can be written (a full disk), 2 on bad input or when another batch writes into OUTPUT.
     """
-    from optgesture.batch import collect, make_backend, run_batch
+    # here for start-up time: the batch's modules load what a solve needs
+    from optgesture.batch import collect
     from optgesture.batch.jobs import with_jit
-    from optgesture.batch.runner import check_writable, finished_row, plan_warm_start
-    from optgesture.errors import OutputWriteError
-    from optgesture.io.lock import FolderLock
+    from optgesture.batch.runner import plan_warm_start
 
-    _setup_logging(verbose)
+    setup_logging(verbose)
     try:
         todo = collect(specs, max_problems)
         if jit:
             todo = with_jit(todo)
         planned, anchors = plan_warm_start(todo, warm_start)
     except OptGestureError as exc:
-        raise _bad_input(exc) from None
+        raise bad_input(exc) from None
     if dry_run:
-        for job in planned:
-            done = finished_row(output, job, retry_failed, job.name in anchors) is not None
-            mark = " (finished)" if done else ""
-            if job.warm_from is not None:
-                mark += f" (from {job.warm_from})"
-            elif job.name in anchors and len(anchors) < len(planned):
-                mark += " (anchor)"
-            where = job.source.split(" [")[0]
-            _cli.out.print(
-                f"{escape(job.name)}{mark}  [dim]({escape(where)})[/]",
-                highlight=False,
-                soft_wrap=True,
-            )
-        _cli.out.print(f"{len(todo)} problems")
+        _list_planned(planned, anchors, output, retry_failed)
+        common.out.print(f"{len(todo)} problems")
         return
-    n = jobs or _default_jobs()
+    backend, lock = _backend_locked(output, jobs or _default_jobs(), scheduler, cluster, timeout)
+    try:
+        summary = _run(todo, output, backend, retry_failed, warm_start)
+    finally:
+        lock.release()
+    _print_summary(summary)
+    if summary.failures:
+        raise typer.Exit(EXIT_FAILED)
+
+
+def _list_planned(planned: list[Job], anchors: set[str], output: Path, retry: bool) -> None:
+    """``--dry-run``: each problem, whether it is finished, and where its warm start comes from."""
+    from optgesture.batch.runner import finished_row  # here for start-up time
+
+    for job in planned:
+        done = finished_row(output, job, retry, job.name in anchors) is not None
+        mark = " (finished)" if done else ""
+        if job.warm_from is not None:
+            mark += f" (from {job.warm_from})"
+        elif job.name in anchors and len(anchors) < len(planned):
+            mark += " (anchor)"
+        where = job.source.split(" [")[0]
+        common.out.print(
+            f"{escape(job.name)}{mark}  [dim]({escape(where)})[/]",
+            highlight=False,
+            soft_wrap=True,
+        )
+
+
+def _backend_locked(
+    output: Path, jobs: int, scheduler: str | None, cluster: str | None, timeout: float
+) -> tuple[Backend, FolderLock]:
+    """The output folder locked, then the backend started (exit 2 when either fails)."""
+    # here for start-up time: the backends load Dask when asked for
+    from optgesture.batch import make_backend
+    from optgesture.batch.runner import check_writable
+    from optgesture.io.lock import FolderLock
+
     lock = FolderLock(output)  # before a cluster starts: a second batch is refused at once
     try:
         check_writable(output)
         lock.acquire()
-        backend = make_backend(n, scheduler, cluster, timeout)
+        return make_backend(jobs, scheduler, cluster, timeout), lock
     except OptGestureError as exc:
         lock.release()
-        raise _bad_input(exc) from None
+        raise bad_input(exc) from None
+
+
+def _progress(backend: Backend) -> tuple[Progress, Callable[..., None], Callable[..., None]]:
+    """The progress bar, and the runner's callbacks that move it on."""
     progress = Progress(
         TextColumn("[bold]{task.description}"),
         BarColumn(),
@@ -124,7 +161,7 @@ def batch(
         TimeElapsedColumn(),
         TextColumn("ETA"),
         TimeRemainingColumn(),
-        console=_cli.err,
+        console=common.err,
         transient=False,
     )
     task = progress.add_task("batch", total=None, failed=0)
@@ -133,13 +170,22 @@ def batch(
     def on_start(to_run: int, skipped: int) -> None:
         progress.update(task, total=to_run, description=f"{backend.name}")
         if skipped:
-            _cli.err.print(f"{skipped} problems finished earlier: skipped")
+            common.err.print(f"{skipped} problems finished earlier: skipped")
 
-    def on_outcome(job, outcome) -> None:  # noqa: ANN001
+    def on_outcome(job: Job, outcome: Outcome) -> None:
         nonlocal failed
         failed += outcome.row.get("status") != "verified"
         progress.update(task, advance=1, failed=failed)
 
+    return progress, on_start, on_outcome
+
+
+def _run(todo: list[Job], output: Path, backend: Backend, retry: bool, warm: str) -> Summary:
+    """Run the batch with its progress bar; SIGTERM stops it as Ctrl-C does."""
+    from optgesture.batch import run_batch  # here for start-up time
+    from optgesture.errors import OutputWriteError
+
+    progress, on_start, on_outcome = _progress(backend)
     stopped = {"signal": signal.SIGINT}
 
     def on_term(signum: int, frame: object) -> None:
@@ -150,33 +196,27 @@ def batch(
     previous = signal.signal(signal.SIGTERM, on_term) if main else None
     try:
         with backend, progress:
-            summary = run_batch(
-                todo, output, backend, retry_failed, on_start, on_outcome, warm_start=warm_start
-            )
+            return run_batch(todo, output, backend, retry, on_start, on_outcome, warm_start=warm)
     except KeyboardInterrupt:
-        _cli.err.print(
+        common.err.print(
             f"interrupted ({stopped['signal'].name}): finished problems are kept; run the batch "
             "again to go on"
         )
         raise typer.Exit(128 + stopped["signal"]) from None
     except OutputWriteError as exc:  # a full disk: not bad input, and nothing is lost
-        _cli.err.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
+        common.err.print(f"[bold red]error:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
         raise typer.Exit(EXIT_FAILED) from None
     except OptGestureError as exc:
-        raise _bad_input(exc) from None
+        raise bad_input(exc) from None
     finally:
-        lock.release()
         if main:
             signal.signal(signal.SIGTERM, previous)
-    _print_summary(summary)
-    if summary.failures:
-        raise typer.Exit(EXIT_FAILED)
 
 
-def _print_summary(summary) -> None:  # noqa: ANN001 - Summary, imported lazily
+def _print_summary(summary: Summary) -> None:
     counts = summary.counts
     line = ", ".join(f"{v} {k}" for k, v in sorted(counts.items()))
-    _cli.out.print(
+    common.out.print(
         f"{len(summary.rows)} problems: {line}; ran {len(summary.ran)} in "
         f"{summary.wall_time:.1f} s, skipped {len(summary.skipped)}"
     )
@@ -187,5 +227,5 @@ def _print_summary(summary) -> None:  # noqa: ANN001 - Summary, imported lazily
         table.add_column("why")
         for r in summary.failures:
             table.add_row(escape(r["name"]), r.get("status", ""), escape(r.get("message", "")))
-        _cli.out.print(table)
-    _cli.out.print(f"wrote {escape(str(summary.index))}")
+        common.out.print(table)
+    common.out.print(f"wrote {escape(str(summary.index))}")

@@ -9,38 +9,32 @@ from typing import Annotated
 import typer
 from rich.markup import escape
 
-from optgesture.cli import (
+from optgesture.cli import common
+from optgesture.cli.common import (
     EXIT_FAILED,
     Plots,
     Verbose,
-    _bad_input,
-    _output_dir,
-    _setup_logging,
     app,
-    err,
-    out,
+    bad_input,
+    output_dir,
+    setup_logging,
     warn_all,
+    write_plot_files,
 )
 from optgesture.errors import IntegrityError, OptGestureError, VerificationError
 
+SUFFIXES = {"ros": ".yaml", "csv": ".csv", "bml": ".bml.xml"}
+
 
 def _read(path: Path) -> dict:
+    """A trajectory file read back (exit 2 when it is not one)."""
+    # here for start-up time: the reader loads NumPy and the robot configs' models
     from optgesture.io.trajectory import read_trajectory
 
     try:
         return read_trajectory(path)
     except OptGestureError as exc:
-        raise _bad_input(exc) from None
-
-
-def write_plot_files(doc: dict, folder: Path) -> list[Path]:
-    """Write the PNG plots of a trajectory into a folder (created if needed)."""
-    from optgesture.viz.plots import write_plots
-
-    try:
-        return write_plots(doc, _output_dir(folder))
-    except OSError as exc:
-        raise _bad_input(f"{folder}: cannot write plots ({exc.strerror})") from None
+        raise bad_input(exc) from None
 
 
 @app.command()
@@ -54,34 +48,35 @@ def view(
     verbose: Verbose = 0,
 ) -> None:
     """Write a self-contained HTML page that plays the gesture back (works offline)."""
+    # here for start-up time: the page's modules load trimesh
     from optgesture.io.provenance import resolve
     from optgesture.viz.objects import reported
     from optgesture.viz.playback import write_playback
 
-    _setup_logging(verbose)
+    setup_logging(verbose)
     doc = _read(trajectory)
     warnings = resolve(doc).warnings
     warn_all(warnings)
     reported(doc, warnings)
     target = output or trajectory.with_name("gesture.html")
-    _output_dir(target.parent)
+    output_dir(target.parent)
     try:
-        with err.status("building the playback page ..."):
+        with common.err.status("building the playback page ..."):
             write_playback(doc, target)
     except OSError as exc:
-        raise _bad_input(f"{target}: cannot write ({exc.strerror})") from None
+        raise bad_input(f"{target}: cannot write ({exc.strerror})") from None
     except OptGestureError as exc:
-        raise _bad_input(f"{trajectory}: {exc}") from None
-    out.print(f"wrote {escape(str(target))} ({target.stat().st_size / 1e6:.1f} MB)")
+        raise bad_input(f"{trajectory}: {exc}") from None
+    common.out.print(f"wrote {escape(str(target))} ({target.stat().st_size / 1e6:.1f} MB)")
     if plots:
         for p in write_plot_files(doc, target.parent):
-            out.print(f"wrote {escape(str(p))}")
+            common.out.print(f"wrote {escape(str(p))}")
     if open_:
         webbrowser.open(target.resolve().as_uri())
 
 
 @app.command()
-def export(
+def export(  # 9 parameters: typer reads the verb's flags from its signature
     trajectory: Annotated[Path, typer.Argument(help="A trajectory.json file.")],
     format_: Annotated[str, typer.Option("--format", "-f", help="ros, csv or bml.")] = "ros",
     output: Annotated[
@@ -127,32 +122,15 @@ def export(
     so is a verified one that no longer matches: its content hash, its URDF (as installed
     here), or that URDF's joint position and velocity limits.
     """
-    from optgesture.io.export import (
-        EXPORT_FORMATS,
-        OVERRIDES,
-        ROS_VERSIONS,
-        controller_path,
-        export,
-        export_per_controller,
-        goal_path,
-    )
+    # here for start-up time: the exporters load NumPy, Pinocchio and the file formats
+    from optgesture.io.export import controller_path, export, export_per_controller
 
-    if format_ not in EXPORT_FORMATS:
-        raise _bad_input(
-            f"unknown export format '{format_}'; valid formats are: {', '.join(EXPORT_FORMATS)}"
-        )
-    if ros not in ROS_VERSIONS:
-        raise _bad_input(f"--ros {ros}: valid versions are: 1, 2")
-    if (per_arm or controller is not None) and format_ == "bml":
-        raise _bad_input("--per-arm and --controller apply to --format ros or csv, not bml")
-    if per_arm and controller is not None:
-        raise _bad_input("give --per-arm or --controller, not both")
+    _check_export_flags(format_, ros, per_arm, controller)
     doc = _read(trajectory)
-    suffix = {"ros": ".yaml", "csv": ".csv", "bml": ".bml.xml"}[format_]
-    target = output or trajectory.with_name(trajectory.stem + suffix)
+    target = output or trajectory.with_name(trajectory.stem + SUFFIXES[format_])
     if controller is not None and output is None:
         target = controller_path(target, controller)
-    _output_dir(target.parent)
+    output_dir(target.parent)
     options = {
         "rate": rate,
         "trajectory": trajectory.resolve(),
@@ -166,33 +144,63 @@ def export(
         else:
             written = [export(doc, format_, target, controller=controller, **options)]
     except VerificationError as exc:
-        if isinstance(exc, IntegrityError):
-            why, flag = exc.reason, exc.override
-        else:
-            failed = f" (failed: {', '.join(exc.report)})" if exc.report else ""
-            why, flag = f"the trajectory did not pass its verification{failed}", "allow_unverified"
-        err.print(
-            "[bold red]refused:[/] "
-            + escape(f"{trajectory}: {why}; --{flag.replace('_', '-')} {OVERRIDES[flag]}"),
-            highlight=False,
-            soft_wrap=True,
-        )
-        raise typer.Exit(EXIT_FAILED) from None
+        raise _refused(trajectory, exc) from None
     except OSError as exc:
-        raise _bad_input(f"{target}: cannot write ({exc.strerror})") from None
+        raise bad_input(f"{target}: cannot write ({exc.strerror})") from None
     except (OptGestureError, ValueError) as exc:
-        raise _bad_input(f"{trajectory}: {exc}") from None
+        raise bad_input(f"{trajectory}: {exc}") from None
+    _list_written(written, format_)
+
+
+def _check_export_flags(format_: str, ros: int, per_arm: bool, controller: str | None) -> None:
+    """Exit 2 on an unknown format or ROS version, or flags that do not go together."""
+    from optgesture.io.export import EXPORT_FORMATS, ROS_VERSIONS  # here for start-up time
+
+    if format_ not in EXPORT_FORMATS:
+        raise bad_input(
+            f"unknown export format '{format_}'; valid formats are: {', '.join(EXPORT_FORMATS)}"
+        )
+    if ros not in ROS_VERSIONS:
+        raise bad_input(f"--ros {ros}: valid versions are: 1, 2")
+    if (per_arm or controller is not None) and format_ == "bml":
+        raise bad_input("--per-arm and --controller apply to --format ros or csv, not bml")
+    if per_arm and controller is not None:
+        raise bad_input("give --per-arm or --controller, not both")
+
+
+def _refused(trajectory: Path, exc: VerificationError) -> typer.Exit:
+    """Say why the export is refused and which flag overrides it; the exit (code 1)."""
+    from optgesture.io.export import OVERRIDES  # here for start-up time
+
+    if isinstance(exc, IntegrityError):
+        why, flag = exc.reason, exc.override
+    else:
+        failed = f" (failed: {', '.join(exc.report)})" if exc.report else ""
+        why, flag = f"the trajectory did not pass its verification{failed}", "allow_unverified"
+    common.err.print(
+        "[bold red]refused:[/] "
+        + escape(f"{trajectory}: {why}; --{flag.replace('_', '-')} {OVERRIDES[flag]}"),
+        highlight=False,
+        soft_wrap=True,
+    )
+    return typer.Exit(EXIT_FAILED)
+
+
+def _list_written(written: list[Path], format_: str) -> None:
+    """The files written; for ROS also each goal file, with the action it is for."""
+    from optgesture.io.export import goal_path  # here for start-up time
+
     if format_ == "ros":
-        written += [goal_path(p) for p in written]
+        written = written + [goal_path(p) for p in written]
     for p in written:
         action = _action_of(p) if format_ == "ros" else None
         note = f" (for {escape(action)})" if action else ""
-        out.print(f"wrote {escape(str(p))}{note}", soft_wrap=True)
+        common.out.print(f"wrote {escape(str(p))}{note}", soft_wrap=True)
 
 
 def _action_of(path: Path) -> str | None:
     """The action a goal file names in its first line, or None."""
-    from optgesture.io.ros import ACTION_COMMENT
+    from optgesture.io.ros import ACTION_COMMENT  # here for start-up time
 
     with path.open(encoding="utf-8") as f:
         named = ACTION_COMMENT.match(f.readline())

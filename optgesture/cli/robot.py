@@ -2,15 +2,19 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+from collections.abc import Iterable
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.markup import escape
 from rich.table import Table
 
-import optgesture.cli as _cli
-from optgesture.cli import EXIT_FAILED, Verbose, _bad_input, _setup_logging, app
+from optgesture.cli import common
+from optgesture.cli.common import EXIT_FAILED, Verbose, app, bad_input, setup_logging
 from optgesture.errors import OptGestureError
+
+if TYPE_CHECKING:
+    from optgesture.robot.check import RobotCheck
 
 robot_app = typer.Typer(help="Robot configs: check one against its URDF.", no_args_is_help=True)
 app.add_typer(robot_app, name="robot")
@@ -19,7 +23,8 @@ app.add_typer(robot_app, name="robot")
 SHOWN_PAIRS = 12  # excluded pairs listed per reason without -v
 
 
-def _v(x) -> str:  # noqa: ANN001 - an array
+def _v(x: Iterable[float]) -> str:
+    """A vector as ``[x, y, z]`` with 3 decimals."""
     return "[" + ", ".join(f"{float(c):.3f}" for c in x) + "]"
 
 
@@ -39,14 +44,31 @@ def check(
     Exit 0 when the config is ready to gesture, 1 when the check found problems (listed), 2
     when the config does not load.
     """
-    from optgesture.robot.check import check_robot, hands
+    from optgesture.robot.check import check_robot  # here for start-up time: Pinocchio, Coal
 
-    _setup_logging(verbose)
+    setup_logging(verbose)
     try:
-        with _cli.err.status(f"checking {config} (sampling {samples} configurations per arm) ..."):
+        with common.err.status(
+            f"checking {config} (sampling {samples} configurations per arm) ..."
+        ):
             res = check_robot(config, samples, margin)
     except OptGestureError as exc:
-        raise _bad_input(exc) from None
+        raise bad_input(exc) from None
+    common.out.print(_summary(res, margin))
+    _list_excluded(res.excluded, verbose)
+    for note in res.notes:
+        common.out.print(f"note: {escape(note)}", highlight=False)
+    for problem in res.problems:
+        common.out.print(f"[red]problem:[/] {escape(problem)}", highlight=False)
+    if not res.passed:
+        raise typer.Exit(EXIT_FAILED)
+    common.out.print(f"[green]ok[/]: {escape(res.robot.name)} is ready to gesture")
+
+
+def _summary(res: RobotCheck, margin: float) -> Table:
+    """The config's URDF, arms, collision geometry, workspaces and gesture space."""
+    from optgesture.robot.check import hands  # here for start-up time
+
     r = res.robot
     table = Table(title=f"robot {r.name} ({r.config_path})", show_header=False)
     table.add_row("URDF", escape(str(r.urdf_path)))
@@ -69,23 +91,20 @@ def check(
             f"(the largest ball {hands(r)} trace{'s' * (r.n_effectors == 1)} with "
             f"{1e3 * margin:.0f} mm to spare)",
         )
-    _cli.out.print(table)
+    return table
+
+
+def _list_excluded(excluded: list[tuple[str, str, str]], verbose: int) -> None:
+    """The collision pairs left out, grouped by reason (the first few of each without -v)."""
     groups: dict[str, list[str]] = {}
-    for a, b, why in res.excluded:
+    for a, b, why in excluded:
         groups.setdefault(why.split(":")[0], []).append(f"{a}/{b}")
     counts = ", ".join(f"{k} {len(v)}" for k, v in groups.items())
-    _cli.out.print(f"excluded collision pairs: {len(res.excluded)} ({counts})", highlight=False)
+    common.out.print(f"excluded collision pairs: {len(excluded)} ({counts})", highlight=False)
     for reason, pairs in groups.items():
         shown = pairs if verbose or len(pairs) <= SHOWN_PAIRS else pairs[:SHOWN_PAIRS]
         left = len(pairs) - len(shown)
         more = f" and {left} more (-v lists them)" if left else ""
-        _cli.out.print(
+        common.out.print(
             f"  {reason}: {escape(', '.join(shown))}{more}", highlight=False, soft_wrap=True
         )
-    for note in res.notes:
-        _cli.out.print(f"note: {escape(note)}", highlight=False)
-    for problem in res.problems:
-        _cli.out.print(f"[red]problem:[/] {escape(problem)}", highlight=False)
-    if not res.passed:
-        raise typer.Exit(EXIT_FAILED)
-    _cli.out.print(f"[green]ok[/]: {escape(r.name)} is ready to gesture")

@@ -4,23 +4,16 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.markup import escape
 from rich.table import Table
 
-import optgesture.cli as _cli
 from optgesture.assignments import parse_assignments
-from optgesture.cli import (
-    EXIT_FAILED,
-    Verbose,
-    _bad_input,
-    _output_dir,
-    _print_result,
-    _setup_logging,
-    app,
-)
+from optgesture.cli import common
+from optgesture.cli.common import EXIT_FAILED, Verbose, app, bad_input, output_dir, setup_logging
+from optgesture.cli.summary import print_result
 from optgesture.errors import (
     NoIconicGesture,
     OptGestureError,
@@ -28,11 +21,15 @@ from optgesture.errors import (
     SolveError,
 )
 from optgesture.io.atomic import write_atomic
-from optgesture.salience.rank import FACTORS, context_from_file
+
+if TYPE_CHECKING:
+    from optgesture.robot.model import Robot
+    from optgesture.salience import Context
+    from optgesture.say import Decision
 
 
 @app.command()
-def say(
+def say(  # 13 parameters: typer reads the verb's flags from its signature
     utterance: Annotated[str, typer.Argument(help='What the robot says ("This is a ball").')],
     robot: Annotated[str, typer.Option("--robot", help="Robot name or config.")] = "pr2",
     output: Annotated[Path, typer.Option("--output", "-o", help="Output folder.")] = Path("out"),
@@ -65,31 +62,48 @@ def say(
 
     Writes OUTPUT/trajectory.json and OUTPUT/choices.json (every choice and why).
     """
-    from optgesture.io.trajectory import fit_block, write_trajectory
-    from optgesture.pipeline import solve as solve_spec
-    from optgesture.robot.model import load_robot
-    from optgesture.salience import Context
-    from optgesture.say import choose, gesture_spec
-    from optgesture.spec import spec_from_dict
+    from optgesture.robot.model import load_robot  # here for start-up time: Pinocchio
+    from optgesture.say import choose
 
-    _setup_logging(verbose)
+    setup_logging(verbose)
+    context = _context(viewers, setting, importance, strategy, weight, seed, context_file)
+    try:
+        rob = load_robot(robot)
+        decision = choose(utterance, rob, context, catalog or [], noun)
+    except NoIconicGesture as exc:  # not a mistake: nothing to gesture, nothing written
+        common.out.print(escape(str(exc)))
+        raise typer.Exit(0) from None
+    except OptGestureError as exc:  # a LanguageError says why the utterance gives nothing
+        raise bad_input(exc) from None
+    _gesture(decision, rob, context, output_dir(output))
+
+
+def _context(  # 7 parameters: say's flags that make its context
+    viewers: int | None,
+    setting: str | None,
+    importance: float | None,
+    strategy: str | None,
+    weight: list[str] | None,
+    seed: int,
+    context_file: Path | None,
+) -> Context:
+    """The context: the flags given, over ``--context``'s file, over the defaults (exit 2)."""
+    # here for start-up time: salience loads the catalog (trimesh)
+    from optgesture.salience import Context
+    from optgesture.salience.rank import FACTORS, context_from_file
+
     for name, value, valid in (
         ("--setting", setting, ("public", "one_to_one")),
         ("--strategy", strategy, ("form", "use")),
     ):
         if value is not None and value not in valid:
-            raise _bad_input(f"{name}: '{value}' is not one of {', '.join(valid)}")
+            raise bad_input(f"{name}: '{value}' is not one of {', '.join(valid)}")
     try:
         weights = parse_assignments(weight, "--weight", FACTORS, "factor")
+        base = Context() if context_file is None else context_from_file(context_file)
     except OptGestureError as exc:
-        raise _bad_input(exc) from None
-    base = Context()
-    if context_file is not None:
-        try:
-            base = context_from_file(context_file)
-        except OptGestureError as exc:
-            raise _bad_input(exc) from None
-    context = Context(
+        raise bad_input(exc) from None
+    return Context(
         viewers if viewers is not None else base.viewers,
         setting if setting is not None else base.setting,
         importance if importance is not None else base.importance,
@@ -97,34 +111,36 @@ def say(
         {**base.weights, **weights},
         seed if seed else base.seed,
     )
-    try:
-        rob = load_robot(robot)
-        decision = choose(utterance, rob, context, catalog or [], noun)
-    except NoIconicGesture as exc:  # not a mistake: nothing to gesture, nothing written
-        _cli.out.print(escape(str(exc)))
-        raise typer.Exit(0) from None
-    except OptGestureError as exc:  # a LanguageError says why the utterance gives nothing
-        raise _bad_input(exc) from None
-    folder = _output_dir(output)
+
+
+def _gesture(decision: Decision, rob: Robot, context: Context, folder: Path) -> None:
+    """Print the choices, solve the gesture, write it and choices.json (exit 1: unverified)."""
+    # here for start-up time: the solve's modules load CasADi and Pinocchio
+    from optgesture.io.trajectory import fit_block, write_trajectory
+    from optgesture.pipeline import solve as solve_spec
+    from optgesture.say import gesture_spec
+    from optgesture.spec import spec_from_dict
+
     report = decision.report()
     _print_choices(report)
     spec = gesture_spec(decision, rob, context, folder)
     try:
-        with _cli.err.status(f"solving {spec['name']} ..."):
+        with common.err.status(f"solving {spec['name']} ..."):
             result = solve_spec(spec_from_dict(spec, source="say", base_dir=folder))
     except (SolveError, RetimingError) as exc:
-        _cli.err.print(f"[bold red]failed:[/] {escape(str(exc))}", highlight=False, soft_wrap=True)
-        raise typer.Exit(EXIT_FAILED) from None
+        raise common.failed(str(exc)) from None
     except OptGestureError as exc:
-        raise _bad_input(exc) from None
-    _print_result(result)
+        raise bad_input(exc) from None
+    print_result(result)
     report["verified"] = result.verified
     report["fit"] = fit_block(result)
     report["degradation"] = list(result.degradation)
     write_atomic(folder / "choices.json", json.dumps(report, indent=1) + "\n")
     name = "trajectory.json" if result.verified else "trajectory.unverified.json"
     write_trajectory(result, folder / name)
-    _cli.out.print(f"wrote {escape(str(folder / 'choices.json'))} and {escape(str(folder / name))}")
+    common.out.print(
+        f"wrote {escape(str(folder / 'choices.json'))} and {escape(str(folder / name))}"
+    )
     if not result.verified:
         raise typer.Exit(EXIT_FAILED)
 
@@ -141,5 +157,5 @@ def _print_choices(report: dict) -> None:
             *(f"{s[f]:.2f}" for f in ("interaction", "strategy", "speech", "kinematic")),
             f"{c['total']:.3f}",
         )
-    _cli.out.print(table)
-    _cli.out.print(escape(report["why"]))
+    common.out.print(table)
+    common.out.print(escape(report["why"]))

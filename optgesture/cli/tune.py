@@ -3,21 +3,28 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
 import typer
 from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
-import optgesture.cli as _cli
-from optgesture.cli import Verbose, _bad_input, _setup_logging, app
+from optgesture.cli import common
+from optgesture.cli.common import Verbose, app, bad_input, setup_logging
 from optgesture.errors import OptGestureError
 from optgesture.io.atomic import write_atomic
 
+if TYPE_CHECKING:
+    from collections.abc import Callable
+
+    from optuna.trial import FrozenTrial
+
+    from optgesture.tune import TuneResult
+
 
 @app.command()
-def tune(
+def tune(  # 10 parameters: typer reads the verb's flags from its signature
     spec: Annotated[Path, typer.Argument(help="Gesture problem (YAML).")],
     trials: Annotated[
         int, typer.Option("--trials", "-n", help="Trials the study should hold.", min=1)
@@ -49,63 +56,75 @@ def tune(
     verbose: Verbose = 0,
 ) -> None:
     """Tune the cost weights of SPEC; write the best ones as a YAML snippet."""
+    # here for start-up time: tuning loads Optuna and the solve's modules
     from optgesture.tune import parse_priorities, plot_study
     from optgesture.tune import tune as run_tune
 
-    _setup_logging(verbose)
+    setup_logging(verbose)
     target = output or Path(f"{spec.stem}.tuned.yaml")
     try:
         prios = parse_priorities(priority)
         if not target.parent.is_dir():
             raise OptGestureError(f"{target}: its folder does not exist")
-        progress = Progress(
-            TextColumn("[bold]tuning"),
-            BarColumn(),
-            MofNCompleteColumn(),
-            TextColumn("best {task.fields[best]}"),
-            TimeRemainingColumn(),
-            console=_cli.err,
-        )
-        task = progress.add_task("tune", total=trials, best="-")
-        best = [float("inf")]
-
-        def show(completed: int, value: float | None) -> None:
-            if value is not None:
-                best[0] = min(best[0], value)
-            shown = f"{best[0]:.4f}" if best[0] < float("inf") else "-"
-            progress.update(task, completed=completed, best=shown)
-
-        def on_start(done: int, so_far: float | None) -> None:  # the input is checked
-            show(done, so_far)
-            progress.start()
-
-        def on_trial(trial) -> None:  # noqa: ANN001 - optuna's FrozenTrial
-            show(trial.number + 1, trial.value)
-
+        progress, on_start, on_trial = _progress(trials)
         try:
             result = run_tune(spec, trials, storage, study, prios, param, seed, on_trial, on_start)
         finally:
             if progress.live.is_started:
                 progress.stop()
     except OptGestureError as exc:
-        raise _bad_input(exc) from None
+        raise bad_input(exc) from None
+    _print_study(result)
+    try:
+        write_atomic(target, result.snippet)
+        if plot is not None:
+            plot_study(result.study, plot)
+            common.out.print(f"wrote {escape(str(plot))}")
+    except OSError as exc:
+        raise bad_input(f"{target}: cannot write ({exc.strerror})") from None
+    common.out.print(escape(result.snippet), highlight=False)
+    common.out.print(f"wrote {escape(str(target))}")
+
+
+def _progress(trials: int) -> tuple[Progress, Callable[..., None], Callable[..., None]]:
+    """The progress bar (started once the input is checked), and the tuner's callbacks."""
+    progress = Progress(
+        TextColumn("[bold]tuning"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("best {task.fields[best]}"),
+        TimeRemainingColumn(),
+        console=common.err,
+    )
+    task = progress.add_task("tune", total=trials, best="-")
+    best = [float("inf")]
+
+    def show(completed: int, value: float | None) -> None:
+        if value is not None:
+            best[0] = min(best[0], value)
+        shown = f"{best[0]:.4f}" if best[0] < float("inf") else "-"
+        progress.update(task, completed=completed, best=shown)
+
+    def on_start(done: int, so_far: float | None) -> None:  # the input is checked
+        show(done, so_far)
+        progress.start()
+
+    def on_trial(trial: FrozenTrial) -> None:
+        show(trial.number + 1, trial.value)
+
+    return progress, on_start, on_trial
+
+
+def _print_study(result: TuneResult) -> None:
+    """The spec's weights against the best trial's, and the best trial's figures."""
     table = Table(title=f"study {result.study_name}", show_header=True)
     table.add_column("term")
     table.add_column("spec's weights")
     table.add_column("best")
     for t, ref in result.reference.items():
         table.add_row(t, f"{ref:.4g}", f"{result.best_terms.get(t, float('nan')):.4g}")
-    _cli.out.print(table)
-    _cli.out.print(
+    common.out.print(table)
+    common.out.print(
         f"best: trial {result.best_number}, objective {result.best_value:.4f} "
         f"({result.trials} trials, {result.pruned} pruned: unverified or degraded)"
     )
-    try:
-        write_atomic(target, result.snippet)
-        if plot is not None:
-            plot_study(result.study, plot)
-            _cli.out.print(f"wrote {escape(str(plot))}")
-    except OSError as exc:
-        raise _bad_input(f"{target}: cannot write ({exc.strerror})") from None
-    _cli.out.print(escape(result.snippet), highlight=False)
-    _cli.out.print(f"wrote {escape(str(target))}")

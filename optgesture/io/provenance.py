@@ -33,7 +33,6 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pinocchio as pin
 
 from optgesture.errors import OptGestureError
 from optgesture.robot.config import find_robot_config
@@ -98,16 +97,16 @@ def _tools(robot: Robot) -> list[dict[str, Any]]:
         frame = full.frames[full.getFrameId(ee.frame)]
         tool = full.frames[full.getFrameId(ee.tool_frame)]
         T_frame_tool = (
-            frame.placement.actInv(tool.placement)
+            frame.placement.actInv(tool.placement).homogeneous
             if tool.name != frame.name
-            else pin.SE3.Identity()
+            else np.eye(4)
         )
         tools.append(
             {
                 "name": ee.name,
                 "frame": ee.tool_frame,
                 "urdf_frame": ee.frame,
-                "T_frame_tool": T_frame_tool.homogeneous,
+                "T_frame_tool": T_frame_tool,
             }
         )
     return tools
