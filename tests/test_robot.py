@@ -186,3 +186,45 @@ def test_configurations_is_q_from_angles_vectorized():
     assert Q.shape == (7, r.model.nq)
     for a, q in zip(A, Q, strict=True):
         assert np.array_equal(q, r.q_from_angles(a))
+
+
+# --- the cached robot is read-only ----------------------------------------------------------
+
+ARRAYS = (
+    "continuous",
+    "lower",
+    "upper",
+    "velocity_limits",
+    "acceleration_limits",
+    "effort_limits",
+    "rest",
+    "approach_axes",
+)
+
+
+def test_a_loaded_robots_arrays_are_read_only():
+    r = load_robot("pr2")
+    for name in ARRAYS:
+        with pytest.raises(ValueError, match="read-only"):
+            getattr(r, name)[0] = 0
+    for joints in r.effector_joints:
+        with pytest.raises(ValueError, match="read-only"):
+            joints[0] = 0
+    with pytest.raises(ValueError, match="read-only"):
+        r.velocity_limits *= 0.5
+    assert load_robot("pr2") is r  # the one every later load gets, unchanged
+    assert r.velocity_limits[0] > 0 and np.all(r.acceleration_limits > 0)
+
+
+def test_a_solve_after_an_attempted_write_is_unchanged():
+    from optgesture.pipeline import solve
+
+    from .utils import DATA
+
+    before = solve(DATA / "pr2_ball_fast.yaml")
+    with pytest.raises(ValueError, match="read-only"):
+        before.robot.velocity_limits[0] = 0.05  # 5% of the shoulder pan's: a slower stroke
+    after = solve(DATA / "pr2_ball_fast.yaml")
+    assert after.robot is before.robot
+    np.testing.assert_array_equal(after.timed.positions, before.timed.positions)
+    assert after.timed.duration == before.timed.duration

@@ -33,6 +33,7 @@ from optgesture.collision.geometry import BODY, Geometry, build_geometry
 from optgesture.collision.reach import pair_lower_bounds
 from optgesture.collision.sampling import cached_sample_pairs, settings
 from optgesture.errors import RobotConfigError, UnknownNameError
+from optgesture.readonly import read_only
 
 if TYPE_CHECKING:
     from optgesture.robot.model import Robot
@@ -281,10 +282,10 @@ def _geometry_pairs(geometry: Geometry, arms: list[str]) -> list[tuple[int, int]
 @functools.lru_cache(maxsize=16)
 def collision_model(robot: Robot) -> CollisionModel:
     """The optimizer's collision model of a robot, built once per :class:`Robot` object."""
-    return build_collision_model(robot)
+    return read_only(build_collision_model(robot))  # cached: shared by every caller
 
 
 @functools.lru_cache(maxsize=16)
 def verification_model(robot: Robot) -> CollisionModel:
     """Verification's collision model of a robot (:func:`build_verification_model`), once."""
-    return build_verification_model(robot, collision_model(robot))
+    return read_only(build_verification_model(robot, collision_model(robot)))

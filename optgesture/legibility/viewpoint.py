@@ -26,6 +26,8 @@ import numpy as np
 import trimesh
 from scipy import ndimage
 
+from optgesture.readonly import read_only
+
 PIXELS = 48
 SAMPLES = 3000
 TIE = 0.02
@@ -137,7 +139,7 @@ def _references() -> dict[str, list[np.ndarray]]:
     for name in PRIMITIVES:
         pts, r = _points(make_primitive(name, {}))
         out[name] = [_normalized(silhouette(pts, d, r)) for d in np.eye(3)]
-    return out
+    return read_only(out)  # cached: shared by every caller
 
 
 @functools.lru_cache(maxsize=16)

@@ -16,6 +16,7 @@ import numpy as np
 import pinocchio as pin
 
 from optgesture.errors import RobotConfigError, UnknownNameError
+from optgesture.readonly import read_only
 from optgesture.robot.config import (
     RobotConfig,
     find_robot_config,
@@ -81,6 +82,11 @@ class Robot:
     effector_joints: tuple[np.ndarray, ...]
     approach_axes: np.ndarray
     base_frame_id: int
+
+    def __post_init__(self) -> None:
+        # one Robot serves every solve of the process (load_robot's cache): its arrays are
+        # read-only, so an in-place change raises instead of changing every later solve
+        read_only(self)
 
     @property
     def name(self) -> str:

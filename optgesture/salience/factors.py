@@ -19,6 +19,7 @@ import functools
 
 import numpy as np
 
+from optgesture.readonly import read_only
 from optgesture.robot.model import Robot
 from optgesture.robot.reach import arm_reach
 
@@ -31,7 +32,7 @@ TRACED = (0.6,)  # the smallest traced size, in units of the robot's gesture-spa
 
 @functools.lru_cache(maxsize=16)
 def _reach(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
-    return arm_reach(robot)
+    return read_only(arm_reach(robot))  # cached: shared by every caller
 
 
 def interaction(representation: str, viewers: int | None, setting: str | None) -> float:
