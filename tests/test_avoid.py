@@ -7,15 +7,9 @@ import optgesture
 from optgesture.collision import check_trajectory, collision_model
 from optgesture.collision.linearize import check_gradient, linearize
 from optgesture.optimize.solve import _slots
-from optgesture.robot.model import load_robot
 from optgesture.spec import spec_from_dict
 
 from .utils import baseline_problem
-
-
-@pytest.fixture(scope="module")
-def pr2():
-    return load_robot("pr2")
 
 
 def test_gradient_matches_finite_differences(pr2):

@@ -44,11 +44,6 @@ def cache_dir(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def pr2():
-    return load_robot("pr2")
-
-
-@pytest.fixture(scope="module")
 def pr2_model(pr2):
     return collision_model(pr2)
 

@@ -12,12 +12,6 @@ import pytest
 from optgesture.collision import collision_model
 from optgesture.collision import linearize as lin_mod
 from optgesture.collision.sampling import random_angles
-from optgesture.robot.model import load_robot
-
-
-@pytest.fixture(scope="module")
-def pr2():
-    return load_robot("pr2")
 
 
 @pytest.mark.parametrize("activation", [0.0, 0.02, 0.05, 0.2])

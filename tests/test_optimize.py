@@ -9,15 +9,9 @@ from optgesture.goals.goalset import GoalSet
 from optgesture.optimize.ik import solve_ik
 from optgesture.optimize.problem import knot_map
 from optgesture.optimize.solve import optimize
-from optgesture.robot.model import load_robot
 from optgesture.spec.schema import OptimizationSpec
 
 from .utils import rotation_angle
-
-
-@pytest.fixture(scope="module")
-def pr2():
-    return load_robot("pr2")
 
 
 def reachable_goals(robot, M, seed=0, spread=0.25):

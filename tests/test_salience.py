@@ -1,7 +1,6 @@
 """The four salience factors, and the ranking as the context changes."""
 
 import numpy as np
-import pytest
 
 from optgesture.catalog import load_catalog
 from optgesture.robot.model import load_robot
@@ -11,11 +10,6 @@ from optgesture.salience import factors as f
 from .utils import DATA
 
 EXTRA = DATA / "catalog" / "extra.yaml"
-
-
-@pytest.fixture(scope="module")
-def pr2():
-    return load_robot("pr2")
 
 
 def test_interaction():
