@@ -14,9 +14,13 @@ light commands do not load CasADi, Pinocchio or trimesh until a solve needs them
 from __future__ import annotations
 
 import importlib
+import logging
 from typing import TYPE_CHECKING, Any
 
 __version__ = "0.1.0"
+
+# the library only logs: what is shown, and where, is the application's choice (the CLI's)
+logging.getLogger(__name__).addHandler(logging.NullHandler())
 
 _EXPORTS = {
     "CatalogError": "optgesture.errors",
