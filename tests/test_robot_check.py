@@ -9,8 +9,8 @@ from rich.console import Console
 from typer.testing import CliRunner
 
 from optgesture.cli import app, common
+from optgesture.collision.robot_check import check_robot
 from optgesture.optimize.ik import solve_ik
-from optgesture.robot.check import check_robot
 from optgesture.robot.config import ROBOTS_DIR
 from optgesture.robot.workspace import _UNITS, _sides
 from tests.utils import DATA, is_one_line, needs_icub
@@ -20,23 +20,25 @@ ANSI = re.compile(r"\x1b\[[0-9;?]*[a-zA-Z]")
 
 
 @pytest.fixture(scope="module")
-def pr2():
+def pr2_check():
     return check_robot("pr2", samples=60000)
 
 
-def test_pr2_is_ready(pr2):
-    assert pr2.passed, pr2.problems
-    assert pr2.configured_reached
-    assert pr2.geometry == "collision" and pr2.active_pairs > 100
-    reasons = {why.split(":")[0] for _, _, why in pr2.excluded}
+def test_pr2_is_ready(pr2_check):
+    assert pr2_check.passed, pr2_check.problems
+    assert pr2_check.configured_reached
+    assert pr2_check.geometry == "collision" and pr2_check.active_pairs > 100
+    reasons = {why.split(":")[0] for _, _, why in pr2_check.excluded}
     # the pairs verification checks: none left out because random samples never met
     assert reasons <= {"adjacent", "reach", "config"} and "reach" in reasons
-    assert pr2.proposed is not None and pr2.proposed.size > 0.3  # the configured one fits
+    assert (
+        pr2_check.proposed is not None and pr2_check.proposed.size > 0.3
+    )  # the configured one fits
 
 
-def test_the_proposed_space_is_reached_by_inverse_kinematics(pr2):
+def test_the_proposed_space_is_reached_by_inverse_kinematics(pr2_check):
     """Independent of the sampled grid: IK reaches the ball's points on each hand's side."""
-    robot, gs = pr2.robot, pr2.proposed
+    robot, gs = pr2_check.robot, pr2_check.proposed
     point, normal, side = _sides(robot)
     band = 0.5 * robot.config.min_effector_distance
     pts = gs.centre + 0.5 * gs.size * _UNITS

@@ -14,7 +14,7 @@ from optgesture.cli.common import EXIT_FAILED, Verbose, app, bad_input, setup_lo
 from optgesture.errors import OptGestureError
 
 if TYPE_CHECKING:
-    from optgesture.robot.check import RobotCheck
+    from optgesture.collision.robot_check import RobotCheck
 
 robot_app = typer.Typer(help="Robot configs: check one against its URDF.", no_args_is_help=True)
 app.add_typer(robot_app, name="robot")
@@ -44,7 +44,8 @@ def check(
     Exit 0 when the config is ready to gesture, 1 when the check found problems (listed), 2
     when the config does not load.
     """
-    from optgesture.robot.check import check_robot  # here for start-up time: Pinocchio, Coal
+    # here for start-up time: the check loads Pinocchio and Coal
+    from optgesture.collision.robot_check import check_robot
 
     setup_logging(verbose)
     try:
@@ -67,7 +68,7 @@ def check(
 
 def _summary(res: RobotCheck, margin: float) -> Table:
     """The config's URDF, arms, collision geometry, workspaces and gesture space."""
-    from optgesture.robot.check import hands  # here for start-up time
+    from optgesture.collision.robot_check import hands  # here for start-up time
 
     r = res.robot
     table = Table(title=f"robot {r.name} ({r.config_path})", show_header=False)

@@ -8,6 +8,9 @@ config's proxies), the excluded collision pairs with their reasons, each arm's s
 workspace, and a proposed gesture space where both hands reach with a margin, against the
 configured one. The rest posture, where every gesture starts and ends, must keep the collision
 margin.
+
+It lives above the robot and its collision model, as it checks both: ``robot/`` never imports
+``collision/``.
 """
 
 from __future__ import annotations
@@ -17,6 +20,10 @@ from pathlib import Path
 
 import numpy as np
 
+from optgesture.collision.check import check_trajectory
+from optgesture.collision.model import verification_model
+from optgesture.collision.occupancy import body_occupancy
+from optgesture.robot.dynamics import gravity_on_motors, joint_torques
 from optgesture.robot.model import Robot, load_robot
 from optgesture.robot.workspace import (
     GestureSpace,
@@ -97,8 +104,6 @@ def _efforts(robot: Robot, check: RobotCheck) -> None:
 
     Holding the rest posture over the limits is a problem: every gesture starts and ends there.
     """
-    from optgesture.robot.dynamics import gravity_on_motors, joint_torques
-
     names, limits = robot.joint_names, robot.effort_limits
     given = robot.config.dynamics.effort_limits
     none = [n for n, e in zip(names, limits, strict=True) if not np.isfinite(e)]
@@ -132,9 +137,6 @@ def _efforts(robot: Robot, check: RobotCheck) -> None:
 
 
 def _collisions(robot: Robot, check: RobotCheck) -> None:
-    from optgesture.collision.check import check_trajectory
-    from optgesture.collision.model import verification_model
-
     model = verification_model(robot)  # the pairs verification checks
     check.geometry = model.geometry.kind
     check.active_pairs = len(model.pairs)
@@ -184,7 +186,8 @@ def check_robot(path: str | Path, samples: int = 100000, margin: float = 0.02) -
     _collisions(robot, check)
     ws = sample_workspace(robot, samples)
     check.workspace = [(s.min(axis=0), s.max(axis=0)) for s in ws.samples]
-    inner = within_margin(robot, ws, margin)  # once: the body occupancy takes up to a second
+    body = body_occupancy(robot, ws, margin)  # once: it takes up to a second
+    inner = within_margin(ws, margin, body)
     check.proposed = propose_gesture_space(robot, inner)
     gs = robot.config.gesture_space
     check.configured_reached = traces(robot, inner, np.asarray(gs.centre), gs.size / 2)
