@@ -1,4 +1,4 @@
-"""Visualization of trajectory files; :mod:`optgesture.viz.plots` (and ``speed``) draw PNGs.
+"""Visualization of trajectory files; :mod:`optgesture.viz.plots` (``joints``, ``speed``) draw PNGs.
 
 The plotting names below are imported lazily, so ``import optgesture.viz`` does not import
 matplotlib (about 0.5 s); the first use of a plotting function does.
@@ -10,9 +10,9 @@ import importlib
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
+    from optgesture.viz.joints import plot_joints
     from optgesture.viz.plots import (
         effector_paths,
-        plot_joints,
         plot_paths,
         plot_viewer,
         project_to_viewer,
@@ -34,6 +34,6 @@ __all__ = [
 def __getattr__(name: str) -> Any:
     """Import the plotting functions on first access."""
     if name in __all__:
-        module = "speed" if name == "plot_speed" else "plots"
+        module = {"plot_speed": "speed", "plot_joints": "joints"}.get(name, "plots")
         return getattr(importlib.import_module(f"optgesture.viz.{module}"), name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

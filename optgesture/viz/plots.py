@@ -1,6 +1,7 @@
-"""PNG plots of a trajectory document: joint curves, 3D hand paths, the viewer's image plane.
+"""PNG plots of a trajectory document: 3D hand paths, the viewer's image plane, and all four.
 
-(The hands' speed and curvature: :mod:`optgesture.viz.speed`.)
+(The joint curves: :mod:`optgesture.viz.joints`; the hands' speed and curvature:
+:mod:`optgesture.viz.speed`; what they share: :mod:`optgesture.viz.figure`.)
 
 Every function takes the document returned by :func:`optgesture.io.trajectory.read_trajectory`
 and writes one PNG atomically (rendered to bytes first, then
@@ -11,28 +12,23 @@ display).
 
 from __future__ import annotations
 
-import io
-import logging
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.colors import to_rgba
-from matplotlib.figure import Figure
 from matplotlib.patches import PathPatch
 from matplotlib.path import Path as MplPath
 from numpy.typing import ArrayLike
 
-from optgesture.io.atomic import write_atomic
 from optgesture.robot.model import Robot
 from optgesture.shapes.sampling import view_basis
+from optgesture.viz.figure import DPI, HAND_COLORS, effectors, heading, new_figure, save_png
+from optgesture.viz.joints import plot_joints
 from optgesture.viz.objects import object_contour, object_silhouette, robot_of
+from optgesture.viz.speed import plot_speed
 
-logger = logging.getLogger(__name__)
-
-DPI = 100
 MAX_SAMPLES = 400  # forward-kinematics samples per hand drawn in the path plots
 PLOT_FILES = {
     "joints": "joints.png",
@@ -40,7 +36,6 @@ PLOT_FILES = {
     "viewer": "viewer.png",
     "speed": "speed.png",
 }
-_HAND_COLORS = ("#e4572e", "#2e86ab", "#76b041", "#f3a712")  # as the playback page
 
 
 # --- data -----------------------------------------------------------------------------------
@@ -50,12 +45,6 @@ def _decimate(count: int, max_samples: int) -> np.ndarray:
     """Evenly spread sample indices, always including the first and the last."""
     k = max(2, min(count, int(max_samples)))
     return np.unique(np.linspace(0, count - 1, k).round().astype(int))
-
-
-def _effectors(doc: dict[str, Any], robot: Robot) -> list[dict[str, Any]]:
-    """The document's end-effectors (or the robot's, if the document lists none)."""
-    effs = doc.get("end_effectors") or [{"name": n, "targets": []} for n in robot.effector_names]
-    return [e for e in effs if e["name"] in robot.effector_names]
 
 
 def effector_paths(
@@ -75,9 +64,9 @@ def effector_paths(
     """
     robot = robot or robot_of(doc)
     names = list(doc["joint_names"])
-    columns = [names.index(j) for j in robot.joint_names]
+    columns = np.array([names.index(j) for j in robot.joint_names], dtype=int)
     rows = _decimate(len(doc["times"]), max_samples)
-    effs = [robot.effector_names.index(e["name"]) for e in _effectors(doc, robot)]
+    effs = [robot.effector_names.index(e["name"]) for e in effectors(doc, robot)]
     out = np.empty((len(effs), len(rows), 3))
     for s, angles in enumerate(doc["positions"][np.ix_(rows, columns)]):
         poses = robot.frame_poses(angles)
@@ -112,8 +101,8 @@ def _scene(doc: dict[str, Any], max_samples: int) -> Scene:
     robot = robot_of(doc)
     paths = effector_paths(doc, max_samples, robot)
     return [
-        (eff["name"], _HAND_COLORS[k % len(_HAND_COLORS)], p, *_targets(doc, eff))
-        for k, (eff, p) in enumerate(zip(_effectors(doc, robot), paths, strict=True))
+        (eff["name"], HAND_COLORS[k % len(HAND_COLORS)], p, *_targets(doc, eff))
+        for k, (eff, p) in enumerate(zip(effectors(doc, robot), paths, strict=True))
     ]
 
 
@@ -154,87 +143,6 @@ def project_to_viewer(
 # --- rendering ------------------------------------------------------------------------------
 
 
-def _new_figure(width: float, height: float) -> Figure:
-    fig = Figure(figsize=(width, height))
-    FigureCanvasAgg(fig)
-    return fig
-
-
-def save_png(fig: Figure, path: str | Path, dpi: int = DPI) -> Path:
-    """Render a figure to PNG bytes and write them atomically."""
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=dpi, pil_kwargs={"compress_level": 1})  # fast encoding
-    out = write_atomic(path, buf.getvalue())
-    logger.debug("wrote %s", out)
-    return out
-
-
-def _title(doc: dict[str, Any]) -> str:
-    dur = float(doc["times"][-1] - doc["times"][0])
-    ok = "verified" if doc.get("verified") else "NOT verified"
-    return f"{doc.get('name', 'trajectory')}: {dur:.2f} s, {ok}"
-
-
-def plot_joints(doc: dict[str, Any], path: str | Path, dpi: int = DPI) -> Path:
-    """Joint positions, velocities and accelerations over time, one column per arm.
-
-    Limits are dashed lines in the joint's colour (position limits of continuous joints are
-    infinite and left out); target times are light vertical lines.
-
-    Returns:
-        The written PNG's path.
-
-    """
-    robot = robot_of(doc)
-    names = list(doc["joint_names"])
-    effs = _effectors(doc, robot)
-    arms = {e.name: e.joints for e in robot.config.end_effectors}
-    groups = [(e["name"], [names.index(j) for j in arms[e["name"]]]) for e in effs]
-    groups = groups or [("all", list(range(len(names))))]
-    order = {n: i for i, n in enumerate(robot.joint_names)}
-    vel, acc = robot.velocity_limits, robot.acceleration_limits
-    rows = (  # document key, axis label, (lower, upper) limits in robot joint order
-        ("positions", "position [rad]", (robot.lower, robot.upper)),
-        ("velocities", "velocity [rad/s]", (-vel, vel)),
-        ("accelerations", "acceleration [rad/s^2]", (-acc, acc)),
-    )
-    t = doc["times"]
-    marks = sorted({tg["time"] for e in effs for tg in e.get("targets", [])})
-    fig = _new_figure(6.0 * len(groups), 9.0)
-    axes = fig.subplots(3, len(groups), sharex=True, squeeze=False)
-    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.06, top=0.87, hspace=0.08, wspace=0.2)
-    for c, (hand, cols) in enumerate(groups):
-        for ax, (key, label, (lo, hi)) in zip(axes[:, c], rows, strict=True):
-            if marks:
-                ax.vlines(
-                    marks, 0, 1, transform=ax.get_xaxis_transform(), colors="0.85", lw=0.8, zorder=0
-                )
-            levels, colors = [], []
-            for k, j in enumerate(cols):
-                color = f"C{k % 10}"
-                short = names[j].removesuffix("_joint")
-                ax.plot(t, doc[key][:, j], color=color, lw=1.3, label=short)
-                i = order[names[j]]
-                finite = [v for v in (lo[i], hi[i]) if np.isfinite(v)]
-                levels += finite  # continuous joints have no (finite) position limits
-                colors += [color] * len(finite)
-            if levels:
-                ax.hlines(levels, t[0], t[-1], colors=colors, linestyles="--", lw=0.8, alpha=0.6)
-            ax.set_ylabel(label)
-            ax.grid(alpha=0.3)
-        axes[0, c].legend(
-            title=f"{hand} arm",
-            loc="lower center",
-            bbox_to_anchor=(0.5, 1.0),
-            ncol=4,
-            fontsize=7,
-            frameon=False,
-        )
-        axes[-1, c].set_xlabel("time [s]")
-    fig.suptitle(f"{_title(doc)} (dashed: limits; grey: target times)")
-    return save_png(fig, path, dpi)
-
-
 def plot_paths(
     doc: dict[str, Any], path: str | Path, dpi: int = DPI, max_samples: int = MAX_SAMPLES
 ) -> Path:
@@ -251,7 +159,7 @@ def plot_paths(
 
 
 def _draw_paths(doc: dict[str, Any], scene: Scene, path: str | Path, dpi: int) -> Path:
-    fig = _new_figure(8.0, 7.5)
+    fig = new_figure(8.0, 7.5)
     ax = fig.add_subplot(projection="3d")
     clouds = [np.zeros((0, 3))]
     for name, color, p, tg, held in scene:
@@ -274,7 +182,7 @@ def _draw_paths(doc: dict[str, Any], scene: Scene, path: str | Path, dpi: int) -
     view = _view_direction(doc)
     ax.view_init(elev=20.0, azim=float(np.degrees(np.arctan2(view[1], view[0]))) - 35.0)
     ax.legend(fontsize=8, loc="upper left")
-    ax.set_title(f"{_title(doc)}\ntool paths in the base frame (hollow: constrained)")
+    ax.set_title(f"{heading(doc)}\ntool paths in the base frame (hollow: constrained)")
     return save_png(fig, path, dpi)
 
 
@@ -307,7 +215,7 @@ def _draw_viewer(doc: dict[str, Any], scene: Scene, path: str | Path, dpi: int) 
     view = _view_direction(doc)
     centre = _object_centre(doc)
     origin = np.zeros(3) if centre is None else centre
-    fig = _new_figure(8.0, 7.0)
+    fig = new_figure(8.0, 7.0)
     ax = fig.add_subplot()
     shape = object_silhouette(doc, view_basis(view), origin)
     if shape is not None:
@@ -331,7 +239,7 @@ def _draw_viewer(doc: dict[str, Any], scene: Scene, path: str | Path, dpi: int) 
     ax.set(xlabel="right [m] (as seen by the viewer)", ylabel="up [m]")
     ax.legend(fontsize=8)
     vd = ", ".join(f"{v:.3g}" for v in view)
-    title = f"{_title(doc)}\nseen by the viewer from [{vd}] (base frame); hollow: constrained"
+    title = f"{heading(doc)}\nseen by the viewer from [{vd}] (base frame); hollow: constrained"
     m = (doc.get("verification") or {}).get("metrics") or {}
     if "boundary_f" in m:
         title += (
@@ -352,8 +260,6 @@ def write_plots(doc: dict[str, Any], folder: str | Path, dpi: int = DPI) -> list
         The written paths, in that order.
 
     """
-    from optgesture.viz.speed import plot_speed  # (it imports this module)
-
     folder = Path(folder)
     folder.mkdir(parents=True, exist_ok=True)
     scene = _scene(doc, MAX_SAMPLES)  # forward kinematics once for both path plots

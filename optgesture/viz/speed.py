@@ -17,8 +17,8 @@ import numpy as np
 
 from optgesture.legibility.drawn import drawn_mask
 from optgesture.timing.motion import REST_SPEED, hand_kinematics
+from optgesture.viz.figure import DPI, HAND_COLORS, effectors, heading, new_figure, save_png
 from optgesture.viz.objects import robot_of
-from optgesture.viz.plots import _HAND_COLORS, DPI, _effectors, _new_figure, _title, save_png
 
 
 def hand_speeds(doc: dict[str, Any]) -> tuple[list[str], np.ndarray, np.ndarray, np.ndarray]:
@@ -34,7 +34,7 @@ def hand_speeds(doc: dict[str, Any]) -> tuple[list[str], np.ndarray, np.ndarray,
     robot = robot_of(doc)
     names = list(doc["joint_names"])
     angles = np.asarray(doc["positions"])[:, [names.index(j) for j in robot.joint_names]]
-    effs = _effectors(doc, robot)
+    effs = effectors(doc, robot)
     cols = [robot.effector_names.index(e["name"]) for e in effs]
     t = np.asarray(doc["times"], float)
     hands = robot.effector_positions(angles)[:, cols]
@@ -75,7 +75,7 @@ def plot_speed(doc: dict[str, Any], path: str | Path, dpi: int = DPI) -> Path:
     """
     names, speed, curvature, drawing = hand_speeds(doc)
     t = np.asarray(doc["times"], float)
-    fig = _new_figure(9.0, 6.5)
+    fig = new_figure(9.0, 6.5)
     top, bottom = fig.subplots(2, 1, sharex=True)
     fig.subplots_adjust(left=0.09, right=0.98, bottom=0.09, top=0.86, hspace=0.08)
     stroke = (doc.get("timing") or {}).get("stroke")
@@ -87,7 +87,7 @@ def plot_speed(doc: dict[str, Any], path: str | Path, dpi: int = DPI) -> Path:
             ax.axvline(stroke[1], color="0.4", ls="--", lw=0.9)
         ax.grid(alpha=0.3)
     for k, name in enumerate(names):
-        color = _HAND_COLORS[k % len(_HAND_COLORS)]
+        color = HAND_COLORS[k % len(HAND_COLORS)]
         drawn = drawing[:, k]
         for ax, y in ((top, speed[:, k]), (bottom, curvature[:, k])):
             ax.plot(t, np.where(drawn, y, np.nan), color=color, lw=1.6, label=f"{name} hand")
@@ -99,7 +99,7 @@ def plot_speed(doc: dict[str, Any], path: str | Path, dpi: int = DPI) -> Path:
     bottom.set_xlabel("time [s]")
     top.legend(fontsize=8, loc="upper right")
     m = (doc.get("verification") or {}).get("metrics") or {}
-    title = f"{_title(doc)}\nhand speed and curvature (grey: preparation, retraction)"
+    title = f"{heading(doc)}\nhand speed and curvature (grey: preparation, retraction)"
     if m.get("stroke_sparc") is not None:
         exponent, r = m.get("power_law_exponent"), m.get("power_law_r")
         law = (
