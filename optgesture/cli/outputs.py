@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import webbrowser
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 from rich.markup import escape
@@ -131,7 +131,7 @@ def export(  # 9 parameters: typer reads the verb's flags from its signature
     if controller is not None and output is None:
         target = controller_path(target, controller)
     output_dir(target.parent)
-    options = {
+    options: dict[str, Any] = {
         "rate": rate,
         "trajectory": trajectory.resolve(),
         "allow_unverified": allow_unverified,

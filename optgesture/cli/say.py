@@ -67,9 +67,10 @@ def say(  # 13 parameters: typer reads the verb's flags from its signature
 
     setup_logging(verbose)
     context = _context(viewers, setting, importance, strategy, weight, seed, context_file)
+    extra: list[str | Path] = [*(catalog or [])]
     try:
         rob = load_robot(robot)
-        decision = choose(utterance, rob, context, catalog or [], noun)
+        decision = choose(utterance, rob, context, extra, noun)
     except NoIconicGesture as exc:  # not a mistake: nothing to gesture, nothing written
         common.out.print(escape(str(exc)))
         raise typer.Exit(0) from None

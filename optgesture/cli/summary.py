@@ -83,8 +83,9 @@ def _legibility_rows(table: Table, result: Result) -> None:
             f"{name} {100 * m[f'visible_{name}']:.0f}%" for name in result.robot.effector_names
         )
         table.add_row("legibility", f"fidelity {m['fidelity']:.4f}; in sight: {seen}")
-    for i in range(len(result.audience.viewers) if "boundary_f" in m else 0):
-        table.add_row(f"viewer {i}", _reading_line(m, f"_viewer_{i}"))
+    if result.audience is not None and "boundary_f" in m:
+        for i in range(len(result.audience.viewers)):
+            table.add_row(f"viewer {i}", _reading_line(m, f"_viewer_{i}"))
 
 
 def _changed_rows(table: Table, result: Result) -> None:

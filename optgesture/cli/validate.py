@@ -22,14 +22,16 @@ if TYPE_CHECKING:
 
 def _check_problem(loaded: LoadedSpec) -> tuple[Robot, PlacedObject, Samples, GoalSet]:
     """What ``validate`` checks of one problem; its robot, object, samples and goals."""
-    from optgesture import pipeline  # here for start-up time: CasADi, Pinocchio, trimesh
+    # here for start-up time: CasADi, Pinocchio, trimesh
+    from optgesture import pipeline
+    from optgesture.legibility.candidates import shape_candidates
 
     pipeline.speech_of(loaded)
     robot = pipeline.resolve_robot(loaded)
     obj = pipeline.place_object(loaded, robot)
     samples = pipeline.sample_object(loaded, obj, robot)
     if loaded.spec.object.keyframes is None:
-        pipeline.shape_candidates(loaded, obj)  # checks legibility.distractors
+        shape_candidates(loaded, obj)  # checks legibility.distractors
     return robot, obj, samples, pipeline.make_goals(loaded, robot, obj, samples)
 
 

@@ -18,7 +18,7 @@ import hashlib
 import io
 import logging
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -66,7 +66,7 @@ def simplify(vertices: np.ndarray, faces: np.ndarray, max_faces: int) -> tuple[A
                 kept.append(part)
                 count += len(part.faces)
         log.debug("display mesh: %d of %d parts kept", len(kept), len(parts))
-        mesh = trimesh.util.concatenate(kept)
+        mesh = cast(trimesh.Trimesh, trimesh.util.concatenate(kept))  # of meshes: a mesh
     mesh = mesh.smooth_shaded  # vertices split where faces meet at a sharp angle
     return np.asarray(mesh.vertices, np.float32), np.asarray(mesh.faces, np.uint32)
 
