@@ -5,6 +5,8 @@ output discarded), round-robin over the verbs so that a change in load affects t
 table gives the best and the median wall time against the 0.3 s target (met on the best run:
 the median shows what other processes cost). A last column names the heavy libraries
 (Pinocchio, Coal, trimesh, CasADi) that the verb imported, read from ``python -X importtime``.
+The ``floor`` row times, in the same rounds, a typer app of one command that takes a path:
+what any typer command costs on the machine before optgesture imports anything.
 
 Usage::
 
@@ -38,17 +40,34 @@ VERBS = {
 }
 
 
+# the floor: a typer app of one command that takes a path, as schema and info do (typer >= 0.16
+# coerces every parameter with pydantic, which it then imports)
+FLOOR = """
+from pathlib import Path
+import typer
+app = typer.Typer(add_completion=False, pretty_exceptions_enable=False)
+@app.command()
+def show(path: Path) -> None:
+    print(path)
+@app.command()
+def other() -> None:
+    pass
+app()
+"""
+
+
 def _env() -> dict[str, str]:
     env = dict(os.environ)
     env["PYTHONPATH"] = str(ROOT) + os.pathsep + env.get("PYTHONPATH", "")
     return env
 
 
-def _wall(args: list[str]) -> float:
-    """One run's wall time [s]."""
+def _wall(args: list[str] | None) -> float:
+    """One run's wall time [s] (``args`` None: the floor's)."""
     start = time.perf_counter()
+    command = ["-c", FLOOR, "show", "x"] if args is None else ["-m", "optgesture", *args]
     subprocess.run(
-        [sys.executable, "-m", "optgesture", *args],
+        [sys.executable, *command],
         cwd=ROOT,
         env=_env(),
         stdout=subprocess.DEVNULL,
@@ -82,10 +101,11 @@ def main() -> int:
     print(f"load average at the start {os.getloadavg()[0]:.2f}; {args.runs} runs per verb")
     for argv in VERBS.values():  # untimed: the file system's caches
         _wall(argv)
-    times: dict[str, list[float]] = {verb: [] for verb in VERBS}
+    times: dict[str, list[float]] = {verb: [] for verb in [*VERBS, "floor"]}
     for _ in range(args.runs):
         for verb, argv in VERBS.items():
             times[verb].append(_wall(argv))
+        times["floor"].append(_wall(None))
     print()
     print(f"{'verb':<8} {'best [s]':>9} {'median [s]':>11} {'target [s]':>11}  {'':<7} heavy")
     for verb, argv in VERBS.items():
@@ -93,6 +113,11 @@ def main() -> int:
         mark = "met" if best <= TARGET else "missed"
         heavy = ", ".join(heavy_imports(argv)) or "-"
         print(f"{verb:<8} {best:>9.3f} {median:>11.3f} {TARGET:>11.1f}  {mark:<7} {heavy}")
+    floor = times["floor"]
+    print(
+        f"{'floor':<8} {min(floor):>9.3f} {statistics.median(floor):>11.3f}  (a typer app of one "
+        "command taking a path: Python, typer, click, rich, pydantic)"
+    )
     print_footer(started, machine(["typer", "rich", "pydantic", "numpy"]))
     return 0
 
