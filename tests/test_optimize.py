@@ -9,15 +9,9 @@ from optgesture.goals.goalset import GoalSet
 from optgesture.nlp.ik import solve_ik
 from optgesture.nlp.solve import Features, optimize
 from optgesture.nlp.structure import knot_map
-from optgesture.robot.model import load_robot
 from optgesture.spec.schema import OptimizationSpec
 
 from .utils import rotation_angle
-
-
-@pytest.fixture(scope="module")
-def pr2():
-    return load_robot("pr2")
 
 
 def reachable_goals(robot, M, seed=0, spread=0.25):

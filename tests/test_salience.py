@@ -15,11 +15,6 @@ from .utils import DATA, write_yaml
 EXTRA = DATA / "catalog" / "extra.yaml"
 
 
-@pytest.fixture(scope="module")
-def pr2():
-    return load_robot("pr2")
-
-
 def test_interaction():
     assert f.interaction("form", 5, None) > f.interaction("outline", 5, None)
     assert f.interaction("form", None, "public") > f.interaction("outline", None, "public")

@@ -61,10 +61,21 @@ class ImageData(Protocol):
 
     """
 
-    weight: float
-    chord_weight: float
-    mid_targets: np.ndarray
-    mid_projectors: np.ndarray
+    @property
+    def weight(self) -> float:
+        """The goals' weight [1/m^2]."""
+
+    @property
+    def chord_weight(self) -> float:
+        """The mid-knot chords' weight [1/m^2]."""
+
+    @property
+    def mid_targets(self) -> np.ndarray:
+        """(K - 1, n, 3) the chord points, base frame [m]."""
+
+    @property
+    def mid_projectors(self) -> np.ndarray:
+        """(K - 1, n, 3, 3) their projectors."""
 
     @property
     def goal_matrices(self) -> np.ndarray:

@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import dataclasses
 import logging
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -65,11 +66,11 @@ def next_step(
     d = s.degradation
     if not d.enabled:
         return None
-    steps = ["smaller"] if kind == "workspace" else [x for x in d.steps if x != "closer"]
+    steps: list[str] = ["smaller"] if kind == "workspace" else [x for x in d.steps if x != "closer"]
     if kind == "effort" and "closer" in d.steps:
         steps.insert(0, "closer")
     for step in steps:
-        change = None
+        change: tuple[str, str, Any, Any] | None = None
         if step == "fewer_points" and s.object.keyframes is None:
             n = s.sampling.n
             half = max(d.min_points, (n // 2) // n_effectors * n_effectors)
@@ -120,9 +121,9 @@ def _closer(
     """
     up = np.asarray(body.up, float)
 
-    def offset(c) -> np.ndarray:  # horizontal, from the shoulders
+    def offset(c: Sequence[float] | None) -> np.ndarray:  # horizontal, from the shoulders
         d = np.asarray(c if c is not None else body.gesture_centre, float) - body.shoulders
-        return d - (d @ up) * up
+        return np.asarray(d - (d @ up) * up)
 
     now, was = offset(centre), offset(first)
     if np.linalg.norm(now) * SHRINK < min_scale * np.linalg.norm(was) - 1e-12:
@@ -133,8 +134,8 @@ def _closer(
 
 
 def _apply(
-    loaded: LoadedSpec, step: str, kind: str, why: str, section: str, key: str, old, new
-) -> tuple[LoadedSpec, dict[str, Any]]:
+    loaded: LoadedSpec, step: str, kind: str, why: str, section: str, key: str, old: Any, new: Any
+) -> tuple[LoadedSpec, dict[str, Any]]:  # 8 parameters: the step, and the change it makes
     """The spec with ``section.key = new``, and the step's record."""
     s = loaded.spec
     part = getattr(s, section).model_copy(update={key: new})

@@ -13,6 +13,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -35,11 +36,12 @@ from optgesture.timing.motion import motion_metrics
 from optgesture.timing.phases import schedule
 from optgesture.timing.smoothness import trajectory_jerk
 from optgesture.verify import Report, stroke_interval, timing_checks, verify_collisions
+from optgesture.verify.report import Metrics
 
 log = logging.getLogger(__name__)
 
 #: The hands' lines of sight at some knots: their rows and the worst clearance [m].
-Sight = Callable[[np.ndarray], tuple[dict, float]]
+Sight = Callable[[np.ndarray], tuple[dict[Any, Any], float]]
 
 
 @dataclass(frozen=True)
@@ -92,7 +94,7 @@ def optimizer_terms(scene: Scene) -> Terms:
     if leg.visibility:  # keep the hands' lines of sight clear at the stroke's knots
         stroke_knots = np.arange(kt[0], kt[-1] + 1)
 
-        def sight(X: np.ndarray) -> tuple[dict, float]:
+        def sight(X: np.ndarray) -> tuple[dict[Any, Any], float]:
             rows, worst, _ = sight_rows(robot, scene.audience, X, stroke_knots)
             return rows, worst
 
@@ -177,7 +179,7 @@ def finish(
             scene.speech,
             s.timing.stroke_budget,
         )
-    metrics = dict(report.metrics)
+    metrics: Metrics = dict(report.metrics)
     metrics.update({f"{k}_s": v for k, v in plan.phases.items()})
     metrics.update(
         comfort_metrics(
@@ -226,7 +228,7 @@ def _figures(
     timed: TimedPath,
     stroke: tuple[float, float],
     drawing: tuple[np.ndarray, np.ndarray],
-) -> dict[str, float | int | str]:
+) -> Metrics:
     """The legibility and motion figures of the stroke (and the dimensionless jerk)."""
     s, obj, goals = scene.loaded.spec, scene.obj, scene.goals
     if s.object.keyframes is not None:  # a use gesture: its shape is the keyframes' path
@@ -234,7 +236,7 @@ def _figures(
     else:
         mode = "surface" if s.technique == "points" else "outline"
         shape = shape_points(obj.mesh, obj.T_base_object, mode, scene.audience.direction)
-    out: dict[str, float | int | str] = {}
+    out: Metrics = {}
     out.update(
         legibility_metrics(
             scene.robot,

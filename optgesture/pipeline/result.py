@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -57,7 +58,7 @@ class Result:
     report: Report
     audience: Audience | None = None
     schedule: Schedule | None = None
-    degradation: list[dict] = field(default_factory=list)
+    degradation: list[dict[str, Any]] = field(default_factory=list)
     fit: tuple[FitStep, ...] = ()
     stage_times: dict[str, float] = field(default_factory=dict)
 
@@ -69,4 +70,4 @@ class Result:
     @property
     def target_times(self) -> np.ndarray:
         """(M,) time at which each goal tuple is reached [s]."""
-        return self.timed.knot_times[self.path.knot_of_tuple]
+        return np.asarray(self.timed.knot_times[self.path.knot_of_tuple])

@@ -13,6 +13,7 @@ from __future__ import annotations
 import logging
 from collections.abc import Callable
 from dataclasses import replace
+from typing import Any
 
 import numpy as np
 
@@ -33,13 +34,14 @@ from optgesture.timing.comfort import comfort_of
 from optgesture.timing.human import human_timing
 from optgesture.timing.phases import stopping, with_phases
 from optgesture.verify import Check, CheckName, Report, Tolerances, verify, verify_collisions
+from optgesture.verify.report import Metrics
 
 log = logging.getLogger(__name__)
 
 
 MAX_ATTEMPTS = 3
 #: A trajectory's collision check and its metrics, as :func:`verify_collisions` returns them.
-Collisions = tuple[Check, dict[str, float]]
+Collisions = tuple[Check, Metrics]
 #: [m] the least distance a re-solve keeps the convex proxies apart when their margin held a
 #: target off (iCub's hands, whose hulls take in the fingers, 100 mm apart on its 0.10 m ball)
 MIN_COLLISION_DISTANCE = 0.005
@@ -51,7 +53,7 @@ def solve_with_retries(
     goals: GoalSet,
     step: np.ndarray | None,
     image: ImageTerm | None = None,
-    sight: Callable[[np.ndarray], tuple[dict, float]] | None = None,
+    sight: Callable[[np.ndarray], tuple[dict[Any, Any], float]] | None = None,
     initial: np.ndarray | None = None,
     stops: tuple[int, ...] = (),
     guide: PhaseGuide | None = None,

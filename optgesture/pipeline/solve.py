@@ -14,7 +14,7 @@ import dataclasses
 import logging
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -81,11 +81,14 @@ def _solve(spec: LoadedSpec | str | Path | Mapping[str, Any], initial: np.ndarra
                 f"spec must be a LoadedSpec, a spec file's path or a mapping, not "
                 f"{type(spec).__name__}"
             )
-    original, steps, fits = loaded, [], []
+    original = loaded
+    steps: list[dict[str, Any]] = []
+    fits: list[FitStep] = []
     fitting = False  # whether the last change was a fitting step (its stroke to measure)
     before = loaded  # the spec before the last change (a fitting step without gain is undone)
-    discarded = {"iterations": 0, "solve_time": 0.0}  # the Ipopt work of degraded attempts
-    last: tuple[Result, dict] | Exception | None = None  # the attempt before this one
+    discarded: dict[str, float] = {"iterations": 0, "solve_time": 0.0}  # degraded attempts
+    last: tuple[Result, dict[str, float]] | Exception | None = None
+    step: tuple[LoadedSpec, FitStep | dict[str, Any]] | None  # the attempt before this one
     while True:
         try:
             result = solve_once(loaded, initial)
@@ -124,13 +127,13 @@ def _solve(spec: LoadedSpec | str | Path | Mapping[str, Any], initial: np.ndarra
             if result.verified or CheckName.KEYWORD_SYNC in failed:
                 break
             kind = classify(failed)
-            fit = None
+            fit: tuple[LoadedSpec, FitStep] | None = None
             if kind == "budget" and not steps and result.schedule is not None:
                 fit = next_fit(
                     loaded,
                     original,
                     result.schedule,
-                    result.report.metrics,
+                    cast("dict[str, float]", result.report.metrics),  # the figures it reads
                     result.robot.config.comfort,
                     result.robot.config.gesture_space.size,
                     len(fits),
@@ -141,11 +144,15 @@ def _solve(spec: LoadedSpec | str | Path | Mapping[str, Any], initial: np.ndarra
                 break
             last = (result, dict(discarded))
             _count(discarded, result.path.stats)
-        before, loaded, fitting = loaded, step[0], isinstance(step[1], FitStep)
-        (fits if fitting else steps).append(step[1])
+        before, loaded, record = loaded, step[0], step[1]
+        fitting = isinstance(record, FitStep)
+        if isinstance(record, FitStep):
+            fits.append(record)
+        else:
+            steps.append(record)
     stats = dataclasses.replace(
         result.path.stats,
-        discarded_iterations=discarded["iterations"],
+        discarded_iterations=int(discarded["iterations"]),
         discarded_solve_time=discarded["solve_time"],
     )
     path = dataclasses.replace(result.path, stats=stats)
@@ -154,14 +161,16 @@ def _solve(spec: LoadedSpec | str | Path | Mapping[str, Any], initial: np.ndarra
     return result
 
 
-def _count(total: dict, stats: SolveStats | None) -> None:
+def _count(total: dict[str, float], stats: SolveStats | None) -> None:
     """Add a solve's Ipopt iterations and time [s] (all its attempts) to a running total."""
     if stats is not None:
         total["iterations"] += stats.total_iterations
         total["solve_time"] += stats.total_solve_time
 
 
-def _degrade(loaded: LoadedSpec, original: LoadedSpec, kind: str, why: str):
+def _degrade(
+    loaded: LoadedSpec, original: LoadedSpec, kind: str, why: str
+) -> tuple[LoadedSpec, dict[str, Any]] | None:
     """The next degradation step (:func:`optgesture.pipeline.degrade.next_step`), or None."""
     robot = resolve_robot(loaded)
     shoulders, _ = arm_reach(robot)

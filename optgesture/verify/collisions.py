@@ -8,12 +8,12 @@ from optgesture.collision import check_trajectory
 from optgesture.collision.check import subsample
 from optgesture.robot.model import Robot
 from optgesture.verify.names import CheckName
-from optgesture.verify.report import Check
+from optgesture.verify.report import Check, Metrics
 
 
 def verify_collisions(
     robot: Robot, times: np.ndarray, positions: np.ndarray, level: str, rate: float = 100.0
-) -> tuple[Check, dict[str, float]]:
+) -> tuple[Check, Metrics]:
     """Collision check of the sampled trajectory with Coal (arms against arms and the body).
 
     Penetration is judged on ``level`` ("mesh": the original collision meshes; "hull": their
@@ -27,7 +27,9 @@ def verify_collisions(
     """
     times, positions = subsample(times, positions, rate)
     rep = check_trajectory(robot, times, positions, rate=rate, level=level)
-    metrics = {f"min_distance_{g.replace('-', '_')}_m": m.distance for g, m in rep.minima.items()}
+    metrics: Metrics = {
+        f"min_distance_{g.replace('-', '_')}_m": m.distance for g, m in rep.minima.items()
+    }
     metrics.update({f"min_time_{g.replace('-', '_')}_s": m.time for g, m in rep.minima.items()})
     if level == "mesh":  # the convex proxies, checked on the way (reported, not judged)
         metrics.update(

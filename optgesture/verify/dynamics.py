@@ -53,9 +53,9 @@ def effort_check(
         return Check(CheckName.EFFORT, True, 0.0, 1.0, detail)
     tau = joint_torques(robot, angles, velocities, accelerations)
     ratio = np.abs(tau[:, checked]) / limits[checked]
-    t, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
-    worst = float(ratio[t, j])
-    j = int(np.flatnonzero(checked)[j])
+    t, c = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+    worst = float(ratio[t, c])
+    j = int(np.flatnonzero(checked)[c])
     kind = robot.model.joints[robot.model.getJointId(names[j])].shortname()
     unit = "N" if kind.startswith("JointModelP") else "Nm"  # a prismatic joint's force
     detail = (

@@ -49,8 +49,8 @@ def ratio_check(
     worst = float(ratio.max()) if ratio.size else 0.0
     t, j = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
     detail = (
-        f"peak {abs(values[t, j]):.4g} {unit} on {names[j]} is {100 * worst:.1f}% of its limit "
-        f"{limits[j]:.4g}"
+        f"peak {abs(values[t, j]):.4g} {unit} on {names[int(j)]} is {100 * worst:.1f}% of its "
+        f"limit {limits[j]:.4g}"
     )
     return Check(name, worst <= 1 + LIMIT_RTOL, worst, 1.0, detail)
 

@@ -7,6 +7,9 @@ from typing import Any
 
 from optgesture.verify.names import CheckName
 
+#: Summary figures by name: numbers, and a few words (``collision_geometry``).
+Metrics = dict[str, float | int | str]
+
 
 @dataclass(frozen=True)
 class Check:
@@ -47,7 +50,7 @@ class Report:
 
     checks: tuple[Check, ...]
     targets: tuple[dict[str, Any], ...]
-    metrics: dict[str, float] = field(default_factory=dict)
+    metrics: Metrics = field(default_factory=dict)
 
     @property
     def passed(self) -> bool:

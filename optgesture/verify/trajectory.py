@@ -19,7 +19,7 @@ from optgesture.timing.retime import sample_count
 from optgesture.verify.dynamics import effort_check
 from optgesture.verify.limits import finite_check, limit_checks
 from optgesture.verify.names import CheckName
-from optgesture.verify.report import Check, Report
+from optgesture.verify.report import Check, Metrics, Report
 from optgesture.verify.sampled import Sampled
 from optgesture.verify.tracking import Tolerances, distance_check, target_errors, tracking_checks
 
@@ -86,7 +86,7 @@ def verify(
     if tolerances.requested_duration is not None:
         checks.append(duration_check(duration, tolerances.requested_duration))
     share = {c.name: c.value for c in checks}
-    metrics = {
+    metrics: Metrics = {
         "duration_s": duration,
         **figures,
         "min_effector_distance_m": float(dmin) if robot.n_effectors > 1 else float("nan"),

@@ -21,6 +21,7 @@ import numpy as np
 
 from optgesture.front.catalog.entry import Kind
 from optgesture.front.salience.context import Setting, Strategy
+from optgesture.readonly import read_only
 from optgesture.robot.model import Robot
 from optgesture.robot.reach import arm_reach
 
@@ -34,10 +35,7 @@ TRACED = (0.6,)  # the smallest traced size, in units of the robot's gesture-spa
 @functools.lru_cache(maxsize=16)
 def _reach(robot: Robot) -> tuple[np.ndarray, np.ndarray]:
     """The arms' shoulders and reach (cached per robot, so read-only)."""
-    shoulders, reach = arm_reach(robot)
-    shoulders.flags.writeable = False
-    reach.flags.writeable = False
-    return shoulders, reach
+    return read_only(arm_reach(robot))  # cached: shared by every caller
 
 
 def interaction(representation: Kind, viewers: int | None, setting: Setting | None) -> float:
