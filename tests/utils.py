@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib.util
 import os
 import textwrap
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 
 import numpy as np
@@ -604,3 +604,82 @@ needs_icub = pytest.mark.skipif(
     not HAVE_ICUB and not CI, reason='needs the icub extra: pip install -e ".[icub]"'
 )
 """A test that loads iCub (its URDF comes from icub-models, the icub extra; CI installs it)."""
+
+
+# --- a solved result re-verified with defects injected (verify/ tests) ----------------------
+
+
+def separation_of(r) -> float:
+    """The hand distance a result's optimization kept [m] (the spec's, else the robot's)."""
+    d = r.loaded.spec.optimization.min_effector_distance
+    return r.robot.config.min_effector_distance if d is None else d
+
+
+def reverify(r, times=None, Q=None, V=None, A=None, goals=None, target_times=None, **kw):
+    """:func:`optgesture.verify.verify` of a solved result, any part of it replaced.
+
+    ``Q, V, A`` replace the timed samples, ``goals``/``target_times`` the result's; other
+    keywords are :class:`~optgesture.verify.Tolerances` fields (``position_tol_mm`` and
+    ``orientation_tol_deg`` spell ``position_mm`` and ``orientation_deg``), and
+    ``image_projectors``. The defaults: 5 mm, no orientation threshold, the separation planned.
+    """
+    from optgesture.verify import Tolerances, verify
+
+    tm = r.timed
+    args = {
+        "position_mm": 5.0,
+        "orientation_deg": None,
+        "min_effector_distance": separation_of(r),
+        "requested_duration": None,
+        "separation_target": separation_of(r) + r.path.stats.attempts[-1].separation_margin,
+    }
+    renamed = {"position_tol_mm": "position_mm", "orientation_tol_deg": "orientation_deg"}
+    projectors = kw.pop("image_projectors", None)
+    args.update({renamed.get(k, k): v for k, v in kw.items()})
+    samples = replace(
+        tm,
+        times=tm.times if times is None else times,
+        positions=tm.positions if Q is None else Q,
+        velocities=tm.velocities if V is None else V,
+        accelerations=tm.accelerations if A is None else A,
+    )
+    return verify(
+        r.robot,
+        samples,
+        r.goals if goals is None else goals,
+        r.target_times if target_times is None else target_times,
+        Tolerances(**args),
+        projectors,
+    )
+
+
+def failed(report) -> set[str]:
+    """The names of a verification report's failed checks."""
+    return {c.name for c in report.failures}
+
+
+# --- reachable goals for the NLP (nlp/ tests) -----------------------------------------------
+
+
+def reachable_goals(robot, M, seed=0, spread=0.25):
+    """Goal tuples made by forward kinematics of random configurations near rest: reachable."""
+    from optgesture.goals.goalset import GoalSet
+
+    rng = np.random.default_rng(seed)
+    pos, rot = np.empty((M, 2, 3)), np.empty((M, 2, 3, 3))
+    for m in range(M):
+        a = robot.clip(robot.rest + rng.uniform(-spread, spread, robot.nv))
+        for e, T in enumerate(robot.frame_poses(a)):
+            pos[m, e], rot[m, e] = T.translation, T.rotation
+    normals = -np.einsum("mnij,nj->mni", rot, robot.approach_axes)
+    return GoalSet(pos, rot, normals, np.arange(2 * M).reshape(M, 2))
+
+
+def tracking_errors(robot, angles, goals, knots):
+    """Each goal's position [m] and rotation [rad] errors at its knot (Pinocchio's FK)."""
+    perr, aerr = [], []
+    for m, k in enumerate(knots):
+        for e, T in enumerate(robot.frame_poses(angles[k])):
+            perr.append(np.linalg.norm(T.translation - goals.positions[m, e]))
+            aerr.append(rotation_angle(T.rotation, goals.rotations[m, e]))
+    return np.array(perr), np.array(aerr)
