@@ -1,4 +1,6 @@
-"""The compiled-NLP cache: only the user's own, recorded libraries are loaded; others rebuilt.
+"""The compiled NLP: its solves match CasADi's virtual machine; one compile per structure.
+
+The cache: only the user's own, recorded libraries are loaded; others rebuilt.
 
 Each solve runs in a subprocess, so that a library that crashes the loader (SIGBUS on a
 truncated file) fails the test instead of the suite.
@@ -10,9 +12,13 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
-from tests.utils import ROOT
+from optgesture.cache import cache_dir
+from optgesture.nlp.solve import optimize
+from optgesture.spec.schema import OptimizationSpec
+from tests.utils import ROOT, reachable_goals
 
 _SOLVE = """
 import logging, sys
@@ -130,3 +136,58 @@ def test_library_owned_by_another_user_is_rebuilt(cache):
     assert run.returncode == 0 and run.stdout.startswith("compiled") and MINUS in run.stdout
     assert "owned by uid 65534" in run.stderr
     assert library(cache).stat().st_uid == os.geteuid()
+
+
+def test_compiled_matches_virtual_machine(pr2, tmp_path, monkeypatch):
+    monkeypatch.setenv("OPTGESTURE_CACHE_DIR", str(tmp_path))
+    assert cache_dir() == tmp_path
+    goals = reachable_goals(pr2, 2, seed=4)
+    ref = optimize(pr2, goals, OptimizationSpec())
+    jit = optimize(pr2, goals, OptimizationSpec(jit=True))
+    assert jit.stats.jit and not jit.stats.jit_cached
+    assert len(list(tmp_path.glob("og_*.so"))) == 1
+    assert jit.stats.iterations == ref.stats.iterations
+    assert np.allclose(jit.angles, ref.angles, atol=1e-8)
+    # a new structure object with the same content: the library comes from the disk cache
+    import optgesture.nlp.problem as problem
+
+    problem._cached.cache_clear()
+    again = optimize(pr2, goals, OptimizationSpec(jit=True))
+    assert again.stats.jit_cached
+    assert np.allclose(again.angles, ref.angles, atol=1e-8)
+
+
+_COMPILE_ONE = """
+import sys, time
+import casadi as ca
+from optgesture.nlp.compiled import compiled_solver
+time.sleep(float(sys.argv[1]))
+x, p = ca.SX.sym("x", 3), ca.SX.sym("p", 3)
+solver, cached = compiled_solver(
+    "t", x, p, ca.sumsqr(x - p), ca.vertcat(x[0] + x[1]), {"print_level": 0, "sb": "yes"}
+)
+sol = solver(x0=[0, 0, 0], p=[1, 2, 3], lbg=-10, ubg=10)
+print("cached" if cached else "compiled", [round(float(v), 6) for v in sol["x"].full().ravel()])
+"""
+
+
+def test_two_processes_compile_a_structure_once(tmp_path):
+    """A pool's workers that meet a new structure at once: one compiles, the other waits."""
+    env = {**os.environ, "OPTGESTURE_CACHE_DIR": str(tmp_path)}
+    env["PYTHONPATH"] = str(ROOT)
+    procs = [
+        subprocess.Popen(
+            [sys.executable, "-c", _COMPILE_ONE, delay],
+            env=env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+        for delay in ("0", "0.05")
+    ]
+    outs = [p.communicate(timeout=120) for p in procs]
+    assert all(p.returncode == 0 for p in procs), [e for _, e in outs]
+    said = sorted(o.split()[0] for o, _ in outs)
+    assert said == ["cached", "compiled"], outs
+    assert all("[1.0, 2.0, 3.0]" in o for o, _ in outs)
+    assert len(list(tmp_path.glob("og_*.so"))) == 1

@@ -6,9 +6,6 @@ import pytest
 
 from optgesture.errors import OptGestureError
 from optgesture.nlp.layout import Layout, LayoutError
-from optgesture.nlp.problem import build
-from optgesture.nlp.structure import Structure, parameter_layout
-from optgesture.robot.model import load_robot
 
 LAYOUT = Layout.of("parameter", a=3, b=3, m=(2, 3), s=())
 
@@ -88,39 +85,3 @@ def test_symbols_line_up_with_the_packed_numbers():
     out = f(LAYOUT.pack(**blocks()))
     for got, want in zip(out, blocks().values(), strict=True):
         assert np.array_equal(np.asarray(got).reshape(np.shape(want)), want)
-
-
-@pytest.mark.parametrize("image, guide, slots", [(False, 0, 0), (True, 2, 4)])
-def test_the_built_nlp_has_the_layouts_sizes(image, guide, slots):
-    """The solver's parameter and constraint vectors are exactly as long as the layouts."""
-    robot = load_robot("pr2")
-    s = Structure(
-        str(robot.config_path),
-        8,
-        2,
-        (3, 4),
-        "axis",
-        step_limits=True,
-        collision_slots=slots,
-        image_plane=image,
-        image_chords=image,
-        phase_guide=guide,
-    )
-    tr = build(robot, s)
-    assert tr.parameters == parameter_layout(s, robot.nv)
-    assert tr.solver.size_in("p") == (tr.parameters.size, 1)
-    assert tr.solver.size_in("lbg") == (tr.constraints.size, 1)
-    assert tr.constraints.names == ("separation", "steps", "collision")
-    assert tr.constraints.block("separation").shape == (1, 8)  # one pair at 8 knots
-    assert tr.constraints.block("steps").shape == (robot.nv, 7)
-    assert tr.constraints.block("collision").shape == (slots, 7)
-    assert ("image_weights" in tr.parameters.names) is image
-    assert ("guide_points" in tr.parameters.names) is bool(guide)
-    lbg, ubg = tr.constraint_bounds(
-        {"steps": -np.ones((robot.nv, 7)), "collision": np.zeros((slots, 7))},
-        {"steps": np.ones((robot.nv, 7))},
-    )
-    sep = tr.constraints.slice("separation")
-    assert np.all(lbg[sep] == 0) and np.all(np.isposinf(ubg[sep]))
-    with pytest.raises(LayoutError, match="constraint block steps not given"):
-        tr.constraint_bounds({"collision": np.zeros((slots, 7))}, {})

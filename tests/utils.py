@@ -683,3 +683,18 @@ def tracking_errors(robot, angles, goals, knots):
             perr.append(np.linalg.norm(T.translation - goals.positions[m, e]))
             aerr.append(rotation_angle(T.rotation, goals.rotations[m, e]))
     return np.array(perr), np.array(aerr)
+
+
+def nlp_context(robot, knots=3, tuples=(0, 2), orientation="axis", **structure):
+    """The shared symbols of a small NLP (2 hands): its context, parameter layout and vector.
+
+    Returns ``(context, layout, P)``: a term's expression is a function of
+    ``ca.vec(context.angles)`` and ``P``, evaluated at ``layout.pack(...)``.
+    """
+    from optgesture.nlp.structure import Structure, parameter_layout
+    from optgesture.nlp.terms import context
+
+    s = Structure(str(robot.config_path), knots, 2, tuples, orientation, **structure)
+    layout = parameter_layout(s, robot.nv)
+    P, params = layout.symbols("p")
+    return context(robot, s, params), layout, P
