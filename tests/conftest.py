@@ -6,7 +6,7 @@ import optgesture
 from optgesture.robot.model import load_robot
 from optgesture.spec import spec_from_dict
 
-from .utils import baseline_problem
+from .utils import PROBLEMS, baseline_problem
 
 
 @pytest.fixture(scope="session")
@@ -25,5 +25,13 @@ def optimal_box():
     data = baseline_problem("pr2_box_outline")
     data["timing"] = dict(data.get("timing") or {}, profile="optimal")
     r = optgesture.solve(spec_from_dict(data, source="box.yaml"))
+    assert r.verified, r.report.summary()
+    return r
+
+
+@pytest.fixture(scope="session")
+def box():
+    """The bundled PR2 box outline, solved as shipped (verified; its separation retried)."""
+    r = optgesture.solve(PROBLEMS / "pr2_box_outline.yaml")
     assert r.verified, r.report.summary()
     return r

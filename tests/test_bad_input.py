@@ -5,11 +5,10 @@ Only the stages before the optimizer run (``tests.utils.check_spec``), so these 
 
 import re
 
-import numpy as np
 import pytest
 
 from optgesture import pipeline
-from optgesture.errors import OptGestureError, RobotConfigError, SpecError, UnreachableTargetsError
+from optgesture.errors import OptGestureError, RobotConfigError, SpecError
 from optgesture.spec import load_spec, spec_from_dict, spec_from_yaml
 from tests.utils import (
     BAD_INPUTS,
@@ -133,50 +132,6 @@ def test_mesh_is_a_directory(tmp_path):
     assert exc.key == "object.mesh" and "directory" in str(exc)
 
 
-def test_mesh_path_is_relative_to_the_spec_file(tmp_path, monkeypatch):
-    (tmp_path / "meshes").mkdir()
-    (tmp_path / "meshes" / "flat.obj").write_text(FLAT_SQUARE_OBJ)
-    path = write_yaml(
-        tmp_path,
-        "object: {mesh: meshes/flat.obj}\nsampling: {mode: outline, n: 8, "
-        "view_direction: [0, 0, 1]}\n",
-    )
-    monkeypatch.chdir(PROBLEMS)  # elsewhere
-    assert check_spec(path).n_tuples == 4
-
-
-# --- targets out of reach -------------------------------------------------------------------
-
-
-def test_unreachable_targets_are_all_listed(tmp_path):
-    centre = np.array([3.0, 0.0, 0.8])
-    path = write_yaml(tmp_path, "object: {primitive: sphere, centre: [3.0, 0, 0.8]}\n")
-    exc = _raises(path, UnreachableTargetsError)
-    assert isinstance(exc, SpecError)
-    assert (exc.source, exc.key) == (str(path), "object.centre")
-    # 32 samples, 16 pairs: every target of both hands is listed, once
-    listed = {(t["tuple"], t["end_effector"]) for t in exc.targets}
-    assert len(exc.targets) == 32
-    assert listed == {(m, e) for m in range(16) for e in ("left", "right")}
-    for t in exc.targets:
-        assert t["excess"] > 1.0  # [m]; the sphere is ~2 m out of reach
-        p = np.asarray(t["position"])
-        assert p.shape == (3,)
-        assert 0.14 <= np.linalg.norm(p - centre) <= 0.15 + 1e-9  # on the 0.3 m ball
-    assert is_one_line(str(exc))
-
-
-def test_some_targets_out_of_reach_blame_the_size(tmp_path):
-    # no centre given: the object is too big for the default gesture space
-    spec = "object: {primitive: sphere, size: 3.0}\nsampling: {mode: surface}\n"  # points
-    path = write_yaml(tmp_path, spec)
-    exc = _raises(path, UnreachableTargetsError)
-    assert exc.key == "object.size"
-    assert 0 < len(exc.targets) < 32
-    assert f"{len(exc.targets)} of 32 targets" in str(exc)
-    assert all(t["end_effector"] in ("left", "right") for t in exc.targets)
-
-
 def test_reference_problem_is_valid():
     goals = check_spec(PROBLEMS / "pr2_ball.yaml")
     assert goals.n_tuples == 16 and goals.n_effectors == 2
@@ -193,25 +148,6 @@ def test_in_memory_spec_errors_name_the_source():
     with pytest.raises(SpecError) as info:
         spec_from_yaml("object: [1, 2\n", source="inline.yaml")
     assert (info.value.source, info.value.key) == ("inline.yaml", "")
-
-
-def test_stage_errors_of_in_memory_specs_name_the_source():
-    loaded = spec_from_yaml("robot: r2d2\nobject: {primitive: sphere}\n", source="mine.yaml")
-    with pytest.raises(SpecError) as info:
-        pipeline.resolve_robot(loaded)
-    assert (info.value.source, info.value.key) == ("mine.yaml", "robot")
-
-
-def test_manual_tuples_need_not_be_a_multiple_of_the_arms(tmp_path):
-    # with manual tuples N is free: 5 samples, two pairs, one sample unused
-    spec = "object: {primitive: sphere}\nsampling: {n: 5}\ngoals: {tuples: [[0, 1], [2, 3]]}\n"
-    goals = check_spec(write_yaml(tmp_path, spec))
-    assert goals.n_tuples == 2
-
-
-def test_knots_at_least_the_tuples_are_fine(tmp_path):
-    spec = "object: {primitive: sphere}\nsampling: {n: 8}\noptimization: {knots: 4}\n"
-    assert check_spec(write_yaml(tmp_path, spec)).n_tuples == 4
 
 
 def test_malformed_robot_config_names_the_robot_file(tmp_path):

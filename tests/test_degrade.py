@@ -7,11 +7,12 @@ import pytest
 import yaml
 
 import optgesture
-from optgesture.errors import UnreachableTargetsError
+from optgesture.errors import SolveError, UnreachableTargetsError
 from optgesture.io.trajectory import to_dict
-from optgesture.pipeline.degrade import Body, classify, next_step
+from optgesture.pipeline.degrade import Body, classify, next_step, with_steps
 from optgesture.robot.config import ROBOTS_DIR
 from optgesture.spec import spec_from_dict
+from optgesture.verify import CheckName
 
 from .utils import DATA, PROBLEMS, baseline_problem, needs_icub
 
@@ -187,3 +188,88 @@ def test_a_degraded_spec_its_technique_cannot_draw_ends_degrading():
     assert [c.name for c in res.report.failures] == ["position_tracking"]
     assert [s["step"] for s in res.degradation] == ["fewer_points"]
     assert res.loaded.spec.sampling.n == res.degradation[-1]["to"] == 8
+
+
+# --- the policy, step by step (no solve) ----------------------------------------------------
+
+
+def _spec(**sections):
+    data = {"robot": "pr2", "object": {"primitive": "sphere", "size": 0.3}, "sampling": {"n": 32}}
+    data.update(sections)
+    return spec_from_dict(data, source="spec.yaml")
+
+
+def _steps(kind, loaded, n=2, limit=10):
+    """The steps ``next_step`` takes for one failure kind until none is left."""
+    original, taken = loaded, []
+    for _ in range(limit):
+        nxt = next_step(loaded, original, kind, f"{kind}: ...", n, 0.3)
+        if nxt is None:
+            return taken
+        loaded, record = nxt
+        taken.append((record["step"], record["key"], record["from"], record["to"]))
+    raise AssertionError(f"more than {limit} steps: {taken}")
+
+
+def test_out_of_reach_only_shrinks_down_to_min_scale():
+    taken = _steps("workspace", _spec())
+    assert [t[:2] for t in taken] == [("smaller", "object.size")] * 3  # 0.3 x 0.8^3 >= 0.15
+    assert [t[3] for t in taken] == pytest.approx([0.24, 0.192, 0.1536])
+
+
+def test_over_budget_or_limits_fewer_points_then_smaller():
+    for kind in ("budget", "limits", "effort"):  # effort without a body: no 'closer'
+        taken = _steps(kind, _spec())
+        assert [(t[0], t[2], t[3]) for t in taken[:2]] == [
+            ("fewer_points", 32, 16),
+            ("fewer_points", 16, 8),  # min_points: 8
+        ]
+        assert {t[0] for t in taken[2:]} == {"smaller"}  # a primitive is simple already
+
+
+def test_fewer_points_halves_to_a_multiple_of_the_hands_not_below_min_points():
+    for n, want in ((20, [10, 8]), (36, [18, 8]), (64, [32, 16, 8])):
+        taken = _steps("budget", _spec(sampling={"n": n}))
+        assert [t[3] for t in taken if t[0] == "fewer_points"] == want  # 18 // 2 = 9: 8
+    taken = _steps("budget", _spec(sampling={"n": 32}, degradation={"min_points": 12}))
+    assert [t[3] for t in taken if t[0] == "fewer_points"] == [16, 12]
+
+
+def test_a_mesh_is_simplified_before_it_is_shrunk():
+    mesh = {"mesh": str(DATA / "objects" / "shape_sorter.obj"), "size": 0.3}
+    taken = _steps("limits", _spec(object=mesh, sampling={"n": 8}))
+    assert [t[:4] for t in taken[:2]] == [
+        ("simplify", "object.simplify", "none", "hull"),
+        ("simplify", "object.simplify", "hull", "box"),
+    ]
+    assert taken[2][0] == "smaller"
+
+
+def test_disabled_takes_no_step():
+    assert next_step(_spec(degradation={"enabled": False}), _spec(), "limits", "", 2, 0.3) is None
+
+
+@pytest.mark.parametrize(
+    ("failed", "kind"),
+    [
+        (["stroke_budget"], "budget"),
+        (["stroke_budget", "effort"], "effort"),
+        (["position_limits"], "limits"),
+        (["stroke_budget", "duration"], "limits"),
+    ],
+)
+def test_classify(failed, kind):
+    assert classify([CheckName(f) for f in failed]) == kind
+
+
+def test_the_final_error_names_what_degrading_changed():
+    steps = [
+        {"key": "sampling.n", "from": 32, "to": 16},
+        {"key": "object.size", "from": 0.3, "to": 0.24000001},
+        {"key": "sampling.n", "from": 16, "to": 8},
+    ]
+    exc = with_steps(SolveError("did not converge", None), steps)
+    assert str(exc) == (
+        "did not converge, after 3 degradation steps (sampling.n 32 -> 8, object.size 0.3 -> 0.24)"
+    )
+    assert with_steps(ValueError("x"), []).args == ("x",)
