@@ -124,15 +124,15 @@ def test_export_round_trip_through_cli(traj, tmp_path):
 
 def test_retiming_failure_is_a_failed_solve(monkeypatch, tmp_path):
     """A valid problem whose retiming fails exits 1 (failed), not 2 (bad input)."""
-    import optgesture.pipeline.retries as retries
+    import optgesture.pipeline.retime as retime_module
     from optgesture.errors import RetimingError
 
     def boom(*args, **kwargs):
         raise RetimingError("TOPP-RA found no parametrization")
 
-    monkeypatch.setattr(retries, "retime", boom)  # box outline: phases off, the plain retime
-    monkeypatch.setattr(retries, "stopping", boom)  # ... or its corner stops
-    monkeypatch.setattr(retries, "human_timing", boom)  # ... or the human profile's
+    monkeypatch.setattr(retime_module, "retime", boom)  # box outline: phases off, the plain retime
+    monkeypatch.setattr(retime_module, "stopping", boom)  # ... or its corner stops
+    monkeypatch.setattr(retime_module, "human_timing", boom)  # ... or the human profile's
     res = runner.invoke(
         app, ["solve", str(PROBLEMS / "pr2_box_outline.yaml"), "-o", str(tmp_path / "out")]
     )

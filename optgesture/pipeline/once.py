@@ -11,27 +11,21 @@ collision checks and the comfort, legibility and motion figures complete the rep
 from __future__ import annotations
 
 import logging
-from collections.abc import Callable
-from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
-from optgesture.legibility.cost import ImageTerm, image_term
 from optgesture.legibility.fidelity import keyframe_path, shape_points
 from optgesture.legibility.metrics import legibility_metrics
-from optgesture.legibility.occlusion import sight_rows
-from optgesture.legibility.stages import view_direction
 from optgesture.legibility.typical import Typical
-from optgesture.nlp.solve import JointPath, knot_layout
-from optgesture.nlp.transitions import PhaseGuide, phase_guide
+from optgesture.nlp.solve import JointPath
 from optgesture.pipeline.result import Result
-from optgesture.pipeline.retries import Collisions, solve_with_retries
+from optgesture.pipeline.retries import Collisions, Problem, solve_with_retries
 from optgesture.pipeline.scene import Scene, prepare_scene
+from optgesture.pipeline.terms import Terms, optimizer_terms
 from optgesture.spec import LoadedSpec
 from optgesture.stopwatch import stage
 from optgesture.timing import TimedPath
-from optgesture.timing.comfort import comfort_metrics, comfort_of
+from optgesture.timing.comfort import comfort_metrics
 from optgesture.timing.motion import motion_metrics
 from optgesture.timing.phases import schedule
 from optgesture.timing.smoothness import trajectory_jerk
@@ -39,78 +33,6 @@ from optgesture.verify import Report, stroke_interval, timing_checks, verify_col
 from optgesture.verify.report import Metrics
 
 log = logging.getLogger(__name__)
-
-#: The hands' lines of sight at some knots: their rows and the worst clearance [m].
-Sight = Callable[[np.ndarray], tuple[dict[Any, Any], float]]
-
-
-@dataclass(frozen=True)
-class Terms:
-    """What the optimizer gets beyond the goals, made from the scene.
-
-    Attributes:
-        knots: the path's knots, phases included.
-        comfort: the comfort fractions of the velocity and acceleration limits [-].
-        drawn: (M, n) whether each hand draws at each tuple.
-        step: (nv,) the largest joint step between stroke knots [rad] (a duration's), or None.
-        image: the image-plane (legibility) cost, or None.
-        sight: the lines-of-sight rows (``legibility.visibility``), or None.
-        guide: the phases' guide path, or None.
-
-    """
-
-    knots: int
-    comfort: tuple[float, float]
-    drawn: np.ndarray
-    step: np.ndarray | None
-    image: ImageTerm | None
-    sight: Sight | None
-    guide: PhaseGuide | None
-
-
-def optimizer_terms(scene: Scene) -> Terms:
-    """The optimizer's terms for a prepared scene (see :class:`Terms`)."""
-    s, robot, goals = scene.loaded.spec, scene.robot, scene.goals
-    K = s.optimization.knots or goals.n_tuples  # the stroke's
-    comfort = comfort_of(s.timing, robot.config.comfort)
-    drawn = scene.samples.drawn(goals.indices)  # whether each hand draws at each tuple
-    step = None
-    if s.timing.duration is not None:
-        step = robot.velocity_limits * comfort[0] * s.timing.duration / max(K - 1, 1)
-    K_all, _, kt = knot_layout(s.optimization, goals.n_tuples, s.timing.phases)
-    image = None
-    leg = s.legibility
-    if leg.weight > 0 or leg.chord_weight > 0:
-        image = image_term(
-            scene.audience,
-            goals.positions,
-            np.array(kt),
-            K_all,
-            leg.weight * s.optimization.weights.position,
-            leg.chord_weight,
-            depth_only=True,
-        )
-    sight = None
-    if leg.visibility:  # keep the hands' lines of sight clear at the stroke's knots
-        stroke_knots = np.arange(kt[0], kt[-1] + 1)
-
-        def sight(X: np.ndarray) -> tuple[dict[Any, Any], float]:
-            rows, worst, _ = sight_rows(robot, scene.audience, X, stroke_knots)
-            return rows, worst
-
-    guide = None
-    if s.timing.phases and s.optimization.phase_knots and s.optimization.weights.phase_path:
-        obj = scene.obj
-        guide = phase_guide(
-            robot.effector_positions(robot.rest[None])[0],
-            goals.positions,
-            None if s.object.keyframes is not None else obj.mesh,
-            obj.T_base_object,
-            view_direction(scene.loaded, robot, obj),
-            s.optimization.phase_knots,
-            s.optimization.weights.phase_path,
-        )
-    return Terms(K_all, comfort, drawn, step, image, sight, guide)
 
 
 def solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result:
@@ -135,18 +57,8 @@ def solve_once(loaded: LoadedSpec, initial: np.ndarray | None = None) -> Result:
             robot.nv,
         )
         initial = None
-    path, timed, report, checked = solve_with_retries(
-        scene.loaded,
-        robot,
-        scene.goals,
-        terms.step,
-        terms.image,
-        terms.sight,
-        initial,
-        scene.samples.stops,
-        terms.guide,
-        terms.drawn,
-    )
+    problem = Problem(scene.loaded, robot, scene.goals, terms, scene.samples.stops)
+    path, timed, report, checked = solve_with_retries(problem, initial)
     return finish(scene, terms, path, timed, report, checked)
 
 

@@ -70,95 +70,132 @@ def solve(
 def _solve(spec: LoadedSpec | str | Path | Mapping[str, Any], initial: np.ndarray | None) -> Result:
     """:func:`solve` (see there), in a recording of its stages' times."""
     with stage("prepare"):
-        if isinstance(spec, LoadedSpec):
-            loaded = spec
-        elif isinstance(spec, Mapping):
-            loaded = spec_from_dict(dict(spec))
-        elif isinstance(spec, str | Path):
-            loaded = load_spec(spec)
-        else:
-            raise TypeError(
-                f"spec must be a LoadedSpec, a spec file's path or a mapping, not "
-                f"{type(spec).__name__}"
-            )
-    original = loaded
-    steps: list[dict[str, Any]] = []
-    fits: list[FitStep] = []
-    fitting = False  # whether the last change was a fitting step (its stroke to measure)
-    before = loaded  # the spec before the last change (a fitting step without gain is undone)
-    discarded: dict[str, float] = {"iterations": 0, "solve_time": 0.0}  # degraded attempts
-    last: tuple[Result, dict[str, float]] | Exception | None = None
-    step: tuple[LoadedSpec, FitStep | dict[str, Any]] | None  # the attempt before this one
+        run = _Run(_loaded(spec))
     while True:
         try:
-            result = solve_once(loaded, initial)
+            result = solve_once(run.loaded, initial)
         except (UnreachableTargetsError, SolveError) as exc:  # (before SpecError: a subclass)
-            last = exc
-            _count(discarded, getattr(exc, "stats", None))
-            kind = "workspace" if isinstance(exc, UnreachableTargetsError) else "limits"
-            step = _degrade(loaded, original, kind, str(exc))
-            if step is None:
-                final = with_steps(exc, steps)
-                if final is exc:
-                    raise
-                raise final from exc
+            step = run.failed(exc)
         except SpecError as exc:
-            if not (fitting and fits) and not steps:
-                raise
-            # a degraded (or fitted) spec its technique cannot draw (a smaller contour than the
-            # hands' separation allows): degrading ends with the attempt before it
-            key = fits[-1].key if fitting else steps[-1]["key"]
-            log.info("degradation stops: %s cannot be drawn: %s", key, exc)
-            (fits if fitting else steps).pop()
-            if isinstance(last, Exception):
-                raise with_steps(last, steps) from last
-            assert last is not None
-            result, discarded = last
+            result = run.undrawable(exc)
             break
         else:
-            if fitting:
-                fits[-1] = measured(fits[-1], result.schedule)
-                if not fits[-1].kept and isinstance(last, tuple):
-                    # undone: go on from the attempt before it, counting this one's work
-                    undone = result.path.stats
-                    (result, discarded), loaded = last, before
-                    _count(discarded, undone)
-            failed = [c.name for c in result.report.failures]
-            if result.verified or CheckName.KEYWORD_SYNC in failed:
+            result, after = run.solved(result)
+            if after is None:
                 break
-            kind = classify(failed)
-            fit: tuple[LoadedSpec, FitStep] | None = None
-            if kind == "budget" and not steps and result.schedule is not None:
-                fit = next_fit(
-                    loaded,
-                    original,
-                    result.schedule,
-                    cast("dict[str, float]", result.report.metrics),  # the figures it reads
-                    result.robot.config.comfort,
-                    result.robot.config.gesture_space.size,
-                    len(fits),
-                    frozenset(f.lever for f in fits if not f.kept),
-                )
-            step = fit or _degrade(loaded, original, kind, result.report.summary())
-            if step is None:
-                break
-            last = (result, dict(discarded))
-            _count(discarded, result.path.stats)
-        before, loaded, record = loaded, step[0], step[1]
-        fitting = isinstance(record, FitStep)
-        if isinstance(record, FitStep):
-            fits.append(record)
-        else:
-            steps.append(record)
-    stats = dataclasses.replace(
-        result.path.stats,
-        discarded_iterations=int(discarded["iterations"]),
-        discarded_solve_time=discarded["solve_time"],
+            step = after
+        run.take(step)
+    return run.finish(result)
+
+
+def _loaded(spec: LoadedSpec | str | Path | Mapping[str, Any]) -> LoadedSpec:
+    """The spec loaded (a file's path, a mapping, or a loaded spec as it is)."""
+    if isinstance(spec, LoadedSpec):
+        return spec
+    if isinstance(spec, Mapping):
+        return spec_from_dict(dict(spec))
+    if isinstance(spec, str | Path):
+        return load_spec(spec)
+    raise TypeError(
+        f"spec must be a LoadedSpec, a spec file's path or a mapping, not {type(spec).__name__}"
     )
-    path = dataclasses.replace(result.path, stats=stats)
-    result = dataclasses.replace(result, fit=tuple(fits), path=path)
-    result.degradation.extend(steps)
-    return result
+
+
+#: A change to the spec: the spec after it, and its record (a fitting step or a degradation's).
+Step = tuple[LoadedSpec, FitStep | dict[str, Any]]
+
+
+class _Run:
+    """The attempts of one solve: the steps taken, the attempt before, the work discarded."""
+
+    def __init__(self, loaded: LoadedSpec) -> None:
+        self.loaded = self.original = self.before = loaded  # before: the spec before a change
+        self.steps: list[dict[str, Any]] = []
+        self.fits: list[FitStep] = []
+        self.fitting = False  # whether the last change was a fitting step (its stroke to measure)
+        self.discarded: dict[str, float] = {"iterations": 0, "solve_time": 0.0}  # Ipopt's
+        self.last: tuple[Result, dict[str, float]] | Exception | None = None  # the attempt before
+
+    def failed(self, exc: UnreachableTargetsError | SolveError) -> Step:
+        """The next degradation step after a failed attempt; raises when none is left."""
+        self.last = exc
+        _count(self.discarded, getattr(exc, "stats", None))
+        kind = "workspace" if isinstance(exc, UnreachableTargetsError) else "limits"
+        step = _degrade(self.loaded, self.original, kind, str(exc))
+        if step is None:
+            final = with_steps(exc, self.steps)
+            if final is exc:
+                raise exc
+            raise final from exc
+        return step
+
+    def undrawable(self, exc: SpecError) -> Result:
+        """The attempt before a changed spec its technique cannot draw; raises without one.
+
+        (A smaller contour than the hands' separation allows: degrading ends there.)
+        """
+        if not (self.fitting and self.fits) and not self.steps:
+            raise exc
+        key = self.fits[-1].key if self.fitting else self.steps[-1]["key"]
+        log.info("degradation stops: %s cannot be drawn: %s", key, exc)
+        (self.fits if self.fitting else self.steps).pop()
+        if isinstance(self.last, Exception):
+            raise with_steps(self.last, self.steps) from self.last
+        assert self.last is not None
+        result, self.discarded = self.last
+        return result
+
+    def solved(self, result: Result) -> tuple[Result, Step | None]:
+        """The attempt to keep, and the next step (None: this one is the answer)."""
+        if self.fitting:
+            self.fits[-1] = measured(self.fits[-1], result.schedule)
+            if not self.fits[-1].kept and isinstance(self.last, tuple):
+                # undone: go on from the attempt before it, counting this one's work
+                undone = result.path.stats
+                (result, self.discarded), self.loaded = self.last, self.before
+                _count(self.discarded, undone)
+        failed = [c.name for c in result.report.failures]
+        if result.verified or CheckName.KEYWORD_SYNC in failed:
+            return result, None
+        kind = classify(failed)
+        fit: tuple[LoadedSpec, FitStep] | None = None
+        if kind == "budget" and not self.steps and result.schedule is not None:
+            fit = next_fit(
+                self.loaded,
+                self.original,
+                result.schedule,
+                cast("dict[str, float]", result.report.metrics),  # the figures it reads
+                result.robot.config.comfort,
+                result.robot.config.gesture_space.size,
+                len(self.fits),
+                frozenset(f.lever for f in self.fits if not f.kept),
+            )
+        step = fit or _degrade(self.loaded, self.original, kind, result.report.summary())
+        if step is not None:
+            self.last = (result, dict(self.discarded))
+            _count(self.discarded, result.path.stats)
+        return result, step
+
+    def take(self, step: Step) -> None:
+        """Go on with the spec after a step, recorded."""
+        self.before, self.loaded, record = self.loaded, step[0], step[1]
+        self.fitting = isinstance(record, FitStep)
+        if isinstance(record, FitStep):
+            self.fits.append(record)
+        else:
+            self.steps.append(record)
+
+    def finish(self, result: Result) -> Result:
+        """The result, with the steps taken and the Ipopt work they discarded."""
+        stats = dataclasses.replace(
+            result.path.stats,
+            discarded_iterations=int(self.discarded["iterations"]),
+            discarded_solve_time=self.discarded["solve_time"],
+        )
+        path = dataclasses.replace(result.path, stats=stats)
+        result = dataclasses.replace(result, fit=tuple(self.fits), path=path)
+        result.degradation.extend(self.steps)
+        return result
 
 
 def _count(total: dict[str, float], stats: SolveStats | None) -> None:
