@@ -1,4 +1,4 @@
-"""Tests of optgesture.timing.retime (TOPP-RA retiming of knot paths)."""
+"""Tests of optgesture.timing.retime and timing.optimal (TOPP-RA retiming of knot paths)."""
 
 from __future__ import annotations
 
@@ -290,12 +290,12 @@ def test_unknown_interpolation():
 def test_toppra_velocities_are_remembered_per_path_and_limits(monkeypatch):
     import importlib
 
-    module = importlib.import_module("optgesture.timing.retime")  # the package's is the function
+    module = importlib.import_module("optgesture.timing.optimal")
     rng = np.random.default_rng(7)
     q = np.cumsum(rng.uniform(-0.2, 0.2, (10, 7)), axis=0)
     calls = []
-    real = module._toppra_velocities
-    monkeypatch.setattr(module, "_toppra_velocities", lambda *a: calls.append(1) or real(*a))
+    real = module.toppra_velocities
+    monkeypatch.setattr(module, "toppra_velocities", lambda *a: calls.append(1) or real(*a))
     memo: dict = {}
     first = retime(q, VMAX7, AMAX7, duration=6.0, memo=memo)
     n = len(calls)  # one TOPP-RA run per limit scale tried
@@ -334,7 +334,7 @@ PEPPER_AMAX = np.full(10, 4.0)
 def test_a_path_toppra_fails_on_is_timed_on_the_near_uniform_grid(caplog):
     import logging
 
-    with caplog.at_level(logging.INFO, logger="optgesture.timing.retime"):
+    with caplog.at_level(logging.INFO, logger="optgesture.timing.optimal"):
         r = retime(PEPPER_RETRACTION, PEPPER_VMAX, PEPPER_AMAX)
     vr, ar = max_ratio(r, PEPPER_VMAX, PEPPER_AMAX)
     assert vr <= 1 + TOL and ar <= 1 + TOL and max(vr, ar) > 0.99  # time-optimal: one saturates
@@ -349,11 +349,11 @@ def _refined_grid_works(q: np.ndarray) -> bool:
     """Whether TOPP-RA times ``q`` on the refined grid (the fallback made impossible)."""
     import importlib
 
-    module = importlib.import_module("optgesture.timing.retime")
+    module = importlib.import_module("optgesture.timing.optimal")
     real = module.build_path
     module.build_path = lambda *a: real(*a[:5], True)
     try:
-        module.retime(q, PEPPER_VMAX, PEPPER_AMAX)
+        retime(q, PEPPER_VMAX, PEPPER_AMAX)
     except RetimingError:
         return False
     finally:
@@ -364,8 +364,8 @@ def _refined_grid_works(q: np.ndarray) -> bool:
 def test_fallback_grid_only_after_a_failure(monkeypatch):
     import importlib
 
-    module = importlib.import_module("optgesture.timing.retime")
-    real = module._toppra_velocities
+    module = importlib.import_module("optgesture.timing.optimal")
+    real = module.toppra_velocities
     grids = []
 
     def refuse_refined(path, vlim, alim):
@@ -376,7 +376,7 @@ def test_fallback_grid_only_after_a_failure(monkeypatch):
 
     q = smooth_path(12, 7, 3)
     plain = retime(q, VMAX7, AMAX7, duration=8.0)
-    monkeypatch.setattr(module, "_toppra_velocities", refuse_refined)
+    monkeypatch.setattr(module, "toppra_velocities", refuse_refined)
     again = retime(q, VMAX7, AMAX7, duration=8.0)
     assert len(grids) >= 2 and grids[1] < grids[0]  # the refined grid, then the plain one
     vr, ar = max_ratio(again, VMAX7, AMAX7)

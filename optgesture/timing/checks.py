@@ -11,7 +11,7 @@ import numpy as np
 from optgesture.report import Check
 from optgesture.spec.schema import TimingSpec
 from optgesture.timing.phases import SYNC_TOLERANCE, Schedule
-from optgesture.timing.retime import TimedPath
+from optgesture.timing.timed import TimedPath
 
 
 def stroke_interval(timed: TimedPath, knot_of_tuple: np.ndarray) -> tuple[float, float]:

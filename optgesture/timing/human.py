@@ -49,7 +49,7 @@ from optgesture.timing.gain import hands_smoothness, soft_maximum, varying_gain
 from optgesture.timing.minjerk import inverse
 from optgesture.timing.path import joint_spline, knot_parameters
 from optgesture.timing.phases import reversals
-from optgesture.timing.retime import TimedPath, _frozen, _sample_times
+from optgesture.timing.timed import TimedPath, frozen, sample_times
 
 #: Hold at a corner stop [s]: long enough to read as a stop (20 samples at 200 Hz), short
 #: against a piece of a traced outline (0.4 to 1 s).
@@ -290,18 +290,18 @@ def human_timing(
     pieces.append(_piece(*phases[1], X[last], lambda p: p.shortest(v, a) * (1.0 + MARGIN)))
     offsets = np.cumsum([0.0] + [p.duration for p in pieces[:-1]])
     traj = _Timeline(pieces, offsets, X.shape[1])
-    times = _sample_times(traj.duration, rate)
+    times = sample_times(traj.duration, rate)
     with_knots = [(p, o) for p, o in zip(pieces, offsets, strict=True) if p.params is not None]
     # each piece's first knot is the one before's last
     knot_times = np.concatenate(
         [_knot_times(*with_knots[0])] + [_knot_times(p, o)[1:] for p, o in with_knots[1:]]
     )
     out = TimedPath(
-        times=_frozen(times),
-        positions=_frozen(traj(times, 0)),
-        velocities=_frozen(traj(times, 1)),
-        accelerations=_frozen(traj(times, 2)),
-        knot_times=_frozen(knot_times),
+        times=frozen(times),
+        positions=frozen(traj(times, 0)),
+        velocities=frozen(traj(times, 1)),
+        accelerations=frozen(traj(times, 2)),
+        knot_times=frozen(knot_times),
         duration=traj.duration,
         minimal_duration=float(shortest),
         requested_duration=None if duration is None else float(duration),

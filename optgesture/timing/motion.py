@@ -44,7 +44,7 @@ from optgesture.legibility.drawn import drawn_mask
 
 if TYPE_CHECKING:
     from optgesture.robot.model import Robot
-    from optgesture.timing.retime import TimedPath
+    from optgesture.timing.timed import TimedPath
 
 #: [Hz] cutoff of the speed spectrum taken by :func:`sparc`.
 SPARC_CUTOFF = 10.0

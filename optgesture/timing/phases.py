@@ -23,8 +23,9 @@ import numpy as np
 
 from optgesture.errors import RetimingError
 from optgesture.stopwatch import timed
-from optgesture.timing.retime import TimedPath, _frozen, _sample_times, retime
+from optgesture.timing.retime import retime
 from optgesture.timing.speech import Speech
+from optgesture.timing.timed import TimedPath, frozen, sample_times
 
 SYNC_TOLERANCE = 0.02  # [s] the stroke starts this close to the keyword's onset
 MAX_RESCALES = 4  # re-timings of a piece whose samples on the shared grid pass a limit
@@ -174,7 +175,7 @@ def stopping(
         interpolation,
         tuple(int(k) + 1 for k in stops),
     )
-    return dataclasses.replace(timed_path, knot_times=_frozen(timed_path.knot_times[1:-1]))
+    return dataclasses.replace(timed_path, knot_times=frozen(timed_path.knot_times[1:-1]))
 
 
 def _with_phases(
@@ -215,7 +216,7 @@ def _with_phases(
         offsets = np.cumsum([0.0] + [p.duration for p in pieces[:-1]])
         total = float(offsets[-1] + pieces[-1].duration)
         traj = _Piecewise(pieces, offsets)
-        times = _sample_times(total, rate)
+        times = sample_times(total, rate)
         vel, acc = traj(times, 1), traj(times, 2)
         # the shared grid samples each piece at other times than its own (dense-checked) one
         which = np.clip(np.searchsorted(offsets, times, side="right") - 1, 0, n - 1)
@@ -230,11 +231,11 @@ def _with_phases(
     ]
     requested = None if duration is None else float(duration)
     out = TimedPath(
-        times=_frozen(times),
-        positions=_frozen(traj(times, 0)),
-        velocities=_frozen(vel),
-        accelerations=_frozen(acc),
-        knot_times=_frozen(np.concatenate(knot_times)),
+        times=frozen(times),
+        positions=frozen(traj(times, 0)),
+        velocities=frozen(vel),
+        accelerations=frozen(acc),
+        knot_times=frozen(np.concatenate(knot_times)),
         duration=total,
         minimal_duration=float(sum(p.minimal_duration for p in strokes)),
         requested_duration=requested,

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
-    from optgesture.timing.retime import TimedPath
+    from optgesture.timing.timed import TimedPath
 
 #: [Hz] rate at which :func:`trajectory_jerk` samples a trajectory, whatever its output rate.
 JERK_RATE = 100.0
