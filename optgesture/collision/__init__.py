@@ -8,13 +8,14 @@ Typical use::
     print(report.summary())
 """
 
-from optgesture.collision.check import CollisionReport, GroupMinimum, Interval, check_trajectory
+from optgesture.collision.check import check_trajectory
 from optgesture.collision.model import (
     CollisionModel,
     build_collision_model,
     collision_model,
     verification_model,
 )
+from optgesture.collision.report import CollisionReport, GroupMinimum, Interval
 
 __all__ = [
     "CollisionModel",

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import asdict, dataclass, field
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -26,6 +25,7 @@ import numpy as np
 from optgesture.collision.bounds import RELATIVE, refine_minimum
 from optgesture.collision.distance import LEVELS
 from optgesture.collision.model import CollisionModel, verification_model
+from optgesture.collision.report import GROUPS, CollisionReport, GroupMinimum, Interval
 from optgesture.errors import OptGestureError, UnknownNameError
 
 if TYPE_CHECKING:
@@ -34,124 +34,6 @@ if TYPE_CHECKING:
 log = logging.getLogger(__name__)
 
 CULL = 0.05  # [m] beyond the margin: pairs whose spheres are farther apart are not queried
-GROUPS = ("arm-arm", "arm-body")
-
-
-@dataclass(frozen=True)
-class GroupMinimum:
-    """The closest approach within one pair group.
-
-    Attributes:
-        group: "arm-arm" or "arm-body".
-        distance: the minimum signed distance [m]; negative when penetrating.
-        time: when it occurs [s].
-        pair: the two links.
-
-    """
-
-    group: str
-    distance: float
-    time: float
-    pair: tuple[str, str]
-
-
-@dataclass(frozen=True)
-class Interval:
-    """A time interval during which one link pair is closer than a threshold.
-
-    Attributes:
-        pair: the two links.
-        group: "arm-arm" or "arm-body".
-        start: time of the first sample in the interval [s].
-        end: time of the last sample in the interval [s].
-        distance: the minimum signed distance in the interval [m].
-        time: when that minimum occurs [s].
-
-    """
-
-    pair: tuple[str, str]
-    group: str
-    start: float
-    end: float
-    distance: float
-    time: float
-
-
-@dataclass(frozen=True)
-class CollisionReport:
-    """Result of :func:`check_trajectory`.
-
-    Attributes:
-        robot: robot name.
-        level: "hull" or "mesh".
-        margin: the robot config's safety margin [m].
-        n_samples: configurations checked.
-        rate: sampling rate of the check [Hz] (the smallest over the trajectory).
-        n_pairs: active link pairs per group.
-        minima: per group that has active pairs, its closest approach.
-        penetrations: intervals with a signed distance < 0, by start time.
-        margin_violations: intervals with a signed distance < margin, by start time.
-        hull_minima: per group, the closest approach of the convex proxies (hulls, hull
-            parts, capsules), which bound the meshes' distances from below.
-        hull_penetrations: intervals in which convex proxies intersect (on meshes, reported,
-            not judged: a proxy is larger than its mesh).
-        queries: Coal distance queries made.
-        elapsed: wall time of the check [s].
-
-    """
-
-    robot: str
-    level: str
-    margin: float
-    n_samples: int
-    rate: float
-    n_pairs: dict[str, int]
-    minima: dict[str, GroupMinimum]
-    penetrations: list[Interval] = field(default_factory=list)
-    margin_violations: list[Interval] = field(default_factory=list)
-    hull_minima: dict[str, GroupMinimum] = field(default_factory=dict)
-    hull_penetrations: list[Interval] = field(default_factory=list)
-    queries: int = 0
-    elapsed: float = 0.0
-
-    @property
-    def passed(self) -> bool:
-        """True when no pair penetrates (signed distance >= 0 everywhere)."""
-        return not self.penetrations
-
-    @property
-    def passed_margin(self) -> bool:
-        """True when every pair keeps at least the margin."""
-        return not self.margin_violations
-
-    @property
-    def min_distance(self) -> float:
-        """The smallest distance over all groups [m] (inf without active pairs)."""
-        return min((m.distance for m in self.minima.values()), default=float("inf"))
-
-    def to_dict(self) -> dict[str, Any]:
-        """A JSON-ready dict (passed flags included)."""
-        out = asdict(self)
-        out["passed"], out["passed_margin"] = self.passed, self.passed_margin
-        return out
-
-    def summary(self) -> str:
-        """A few lines for people: minima per group, penetrations."""
-        lines = [
-            f"collisions ({self.level}, {self.n_samples} samples at >= {self.rate:.0f} Hz): "
-            f"{'passed' if self.passed else 'FAILED'}; margin {self.margin:.3f} m "
-            f"{'kept' if self.passed_margin else 'violated'}"
-        ]
-        for g, m in self.minima.items():
-            lines.append(
-                f"  {g}: min {m.distance:+.4f} m at {m.time:.2f} s ({m.pair[0]}, {m.pair[1]})"
-            )
-        for iv in self.penetrations:
-            lines.append(
-                f"  penetration {iv.pair[0]} / {iv.pair[1]}: {iv.start:.2f}-{iv.end:.2f} s, "
-                f"deepest {iv.distance:+.4f} m at {iv.time:.2f} s"
-            )
-        return "\n".join(lines)
 
 
 def resample(times: np.ndarray, angles: np.ndarray, rate: float) -> tuple[np.ndarray, np.ndarray]:
@@ -315,14 +197,8 @@ def check_trajectory(
     t, a = _validate(robot, times, angles, rate, level)
     model = model if model is not None else verification_model(robot)
     t, a = resample(t, a, rate)
-    Q = robot.configurations(a)
-    dist = model.evaluator
-    queries = dist.queries
-    D, exact, lower = dist.distances(
-        Q, model.active, model.margin + CULL, level, coherent=True, mesh_cutoff=model.margin
-    )
-    hull = _Level(model, Q, t, "hull", *dist.last_hull)
-    found = hull if level == "hull" else _Level(model, Q, t, level, D, exact, lower)
+    queries = model.evaluator.queries
+    hull, found = _levels(model, robot.configurations(a), t, level)
     report = CollisionReport(
         robot=robot.name,
         level=level,
@@ -335,18 +211,43 @@ def check_trajectory(
         margin_violations=found.intervals(model.margin),
         hull_minima=hull.minima,
         hull_penetrations=hull.intervals(0.0),
-        queries=dist.queries - queries,
+        queries=model.evaluator.queries - queries,
         elapsed=time.perf_counter() - start,
     )
+    _log(report)
+    return report
+
+
+def _levels(
+    model: CollisionModel, Q: np.ndarray, times: np.ndarray, level: str
+) -> tuple[_Level, _Level]:
+    """The hulls' distances and the level's (the same object at level hull), minima exact.
+
+    Args:
+        model: the collision model.
+        Q: (T, nq) configurations.
+        times: (T,) their times [s].
+        level: "hull" or "mesh".
+
+    """
+    dist = model.evaluator
+    D, exact, lower = dist.distances(
+        Q, model.active, model.margin + CULL, level, coherent=True, mesh_cutoff=model.margin
+    )
+    hull = _Level(model, Q, times, "hull", *dist.last_hull)
+    return hull, hull if level == "hull" else _Level(model, Q, times, level, D, exact, lower)
+
+
+def _log(report: CollisionReport) -> None:
+    """Log the check's outcome in one line."""
     log.info(
         "collision check of %s on %ss: %d samples, min distance %.4f m, %d penetrations, "
         "%d Coal queries, %.1f ms",
-        robot.name,
-        level,
+        report.robot,
+        report.level,
         report.n_samples,
         report.min_distance,
         len(report.penetrations),
         report.queries,
         1e3 * report.elapsed,
     )
-    return report
