@@ -10,7 +10,8 @@ import trimesh
 
 import optgesture
 from optgesture.collision import collision_model
-from optgesture.collision.geometry import mesh_triangles, mesh_vertices, sphere_centres
+from optgesture.collision.geometry import mesh_triangles, mesh_vertices
+from optgesture.collision.spheres import sphere_centres
 from optgesture.legibility import visibility as vis
 from optgesture.legibility.visibility import (
     HAND_CLEARANCE,

@@ -15,7 +15,8 @@ import numpy as np
 import pinocchio as pin
 
 from optgesture.collision.bounds import tighten, travel
-from optgesture.collision.geometry import Geometry, sphere_centres, sphere_distances
+from optgesture.collision.geometry import Geometry
+from optgesture.collision.spheres import sphere_centres, sphere_distances
 
 if TYPE_CHECKING:
     from optgesture.robot.model import Robot

@@ -22,9 +22,9 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from optgesture.collision.geometry import sphere_centres, sphere_distances
 from optgesture.collision.model import CollisionModel
 from optgesture.collision.report import GROUPS
+from optgesture.collision.spheres import sphere_centres, sphere_distances
 from optgesture.robot.model import Robot
 
 SLACK = 1e-5  # [m] added to the sphere culling's activation distance (Coal's tolerances)

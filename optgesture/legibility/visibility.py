@@ -17,7 +17,7 @@ import numpy as np
 import pinocchio as pin
 
 from optgesture.collision import collision_model
-from optgesture.collision.geometry import sphere_centres
+from optgesture.collision.spheres import sphere_centres
 from optgesture.robot.model import Robot
 
 HAND_CLEARANCE = 0.03  # [m] the segment's end near the hand that is not tested
