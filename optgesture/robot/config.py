@@ -13,31 +13,19 @@ from pathlib import Path
 from typing import Annotated, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import Field, field_validator, model_validator
 
 from optgesture.errors import MissingExtraError, RobotConfigError, UnknownNameError
+from optgesture.robot.collision_config import CollisionConfig
+from optgesture.robot.config_types import Distance, Effort, Joint, Length, Rate, StrictModel, Vec3
 from optgesture.robot.sources import Located, locate
 from optgesture.spec.load import read_yaml, validate_model
 
 ROBOTS_DIR = Path(__file__).resolve().parents[1] / "data" / "robots"
 """The bundled robot configs (``optgesture/data/robots/``, shipped inside the package)."""
 
-# every number is finite and within a physical range (positions within REACH of the base)
-REACH = 10.0  # [m]
-Coordinate = Annotated[float, Field(ge=-REACH, le=REACH)]
-Vec3 = tuple[Coordinate, Coordinate, Coordinate]  # a position [m] or a direction
-Joint = Annotated[float, Field(ge=-100, le=100)]  # a joint value [rad or m]
-Rate = Annotated[float, Field(gt=0, le=1e3)]  # a velocity [rad/s] or acceleration [rad/s^2]
-Length = Annotated[float, Field(gt=0, le=5)]  # [m]
-Distance = Annotated[float, Field(ge=0, le=1)]  # [m]
-Effort = Annotated[float, Field(gt=0, le=1e5)]  # a joint torque [Nm] or force [N]
 
-
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
-
-
-class EndEffectorConfig(_Strict):
+class EndEffectorConfig(StrictModel):
     """One end-effector (hand) and the arm that moves it.
 
     Attributes:
@@ -77,7 +65,7 @@ class EndEffectorConfig(_Strict):
         return (v[0] / n, v[1] / n, v[2] / n)
 
 
-class LimitsConfig(_Strict):
+class LimitsConfig(StrictModel):
     """Velocity and acceleration limits of the arm joints.
 
     Attributes:
@@ -96,7 +84,7 @@ class LimitsConfig(_Strict):
     acceleration_scale: Annotated[float, Field(ge=0.01, le=1)] = 1.0
 
 
-class ComfortConfig(_Strict):
+class ComfortConfig(StrictModel):
     """The share of the hardware limits a gesture keeps within (the ``human`` timing profile).
 
     Attributes:
@@ -109,7 +97,7 @@ class ComfortConfig(_Strict):
     acceleration: Annotated[float, Field(gt=0, le=1)] = 0.5
 
 
-class DynamicsConfig(_Strict):
+class DynamicsConfig(StrictModel):
     """What the arm motors must supply, for the effort check (:mod:`optgesture.robot.dynamics`).
 
     Attributes:
@@ -150,7 +138,7 @@ class DynamicsConfig(_Strict):
         return self
 
 
-class GestureSpaceConfig(_Strict):
+class GestureSpaceConfig(StrictModel):
     """Where gestures are performed, in the robot's base frame.
 
     Attributes:
@@ -163,7 +151,7 @@ class GestureSpaceConfig(_Strict):
     size: Length
 
 
-class SagittalConfig(_Strict):
+class SagittalConfig(StrictModel):
     """The robot's plane of left/right symmetry, in the base frame.
 
     Attributes:
@@ -176,68 +164,7 @@ class SagittalConfig(_Strict):
     normal: Vec3 = (0.0, 1.0, 0.0)
 
 
-class ProxyConfig(_Strict):
-    """A capsule standing in for a link's meshes (when they are not installed).
-
-    Attributes:
-        link: the link it belongs to (it moves with it).
-        radius: the capsule's radius [m].
-        start: one end of its axis, in the link's frame [m].
-        end: the other end, in the link's frame [m]; or
-        to: a frame whose origin is the other end (a child link's origin is fixed in its
-            parent's frame, whatever the joint between them does).
-
-    Without ``end`` or ``to`` the proxy is a sphere around ``start``.
-
-    """
-
-    link: str
-    radius: Length
-    start: Vec3 = (0.0, 0.0, 0.0)
-    end: Vec3 | None = None
-    to: str | None = None
-
-    @model_validator(mode="after")
-    def _one_end(self) -> ProxyConfig:
-        if self.end is not None and self.to is not None:
-            raise ValueError("give end or to, not both")
-        return self
-
-
-class CollisionConfig(_Strict):
-    """Self-collision checking of the arms (see :mod:`optgesture.collision`).
-
-    Pairs are checked between the links of different arms and between arm links and the body
-    (every other link with collision geometry). Pairs that are always in collision or never
-    close are found by sampling random arm configurations; the lists below edit the result.
-
-    Attributes:
-        margin: safety distance the links should keep from each other [m].
-        disabled_pairs: link pairs never checked, in addition to the sampled ones.
-        enabled_pairs: link pairs always checked, even when sampling would disable them.
-        samples: number of random arm configurations used to find the pairs to disable.
-        use_visual: when the URDF has no collision geometry, use its visual geometry instead
-            (without it, such a URDF is an error).
-        body_parts: the most convex parts a concave body link's mesh is split into (1: its
-            plain convex hull).
-        capsules: arm links whose convex proxy is a fitted capsule instead of the hull, or
-            "auto" (where the capsule is at most 1.5x the hull's volume).
-        proxies: capsules (radii, ends) that stand in for the meshes when the robot's meshes
-            are not installed (Pepper and NAO without SoftBank's meshes); playback draws them.
-
-    """
-
-    margin: Distance = 0.01
-    disabled_pairs: list[tuple[str, str]] = []
-    enabled_pairs: list[tuple[str, str]] = []
-    samples: Annotated[int, Field(ge=100, le=1_000_000)] = 2000
-    use_visual: bool = False
-    body_parts: Annotated[int, Field(ge=1, le=64)] = 8
-    capsules: list[str] | Literal["auto"] = []
-    proxies: list[ProxyConfig] = []
-
-
-class RobotConfig(_Strict):
+class RobotConfig(StrictModel):
     """A robot config file.
 
     Attributes:
