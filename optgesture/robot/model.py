@@ -15,13 +15,14 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from optgesture.errors import RobotConfigError, UnknownNameError
+from optgesture.errors import RobotConfigError
 from optgesture.robot.config import (
     RobotConfig,
     find_robot_config,
     load_robot_config,
     resolve_urdf,
 )
+from optgesture.robot.limits import joint_limits, rest_posture
 from optgesture.robot.placements import joint_placements
 from optgesture.robot.validate import (
     check_chain,
@@ -217,39 +218,9 @@ def build_robot(cfg: RobotConfig, config_path: Path) -> Robot:
     model = pin.buildReducedModel(full, lock, q_ref) if lock else full.copy()
 
     names = tuple(model.names[1:])
-    nv = model.nv
-    continuous = np.zeros(nv, dtype=bool)
-    lower = np.empty(nv)
-    upper = np.empty(nv)
-    vel = np.empty(nv)
-    for j in range(1, model.njoints):
-        jm = model.joints[j]
-        iv = jm.idx_v
-        continuous[iv] = jm.nq == 2
-        lower[iv] = -np.inf if jm.nq == 2 else model.lowerPositionLimit[jm.idx_q]
-        upper[iv] = np.inf if jm.nq == 2 else model.upperPositionLimit[jm.idx_q]
-        vel[iv] = model.velocityLimit[iv]
+    limits = joint_limits(cfg, model, source)
+    rest = rest_posture(cfg, names, limits, source)
     lim = cfg.limits
-    for jn, v in lim.velocity.items():
-        vel[names.index(jn)] = v
-    bad = [names[i] for i in range(nv) if not (np.isfinite(vel[i]) and vel[i] > 0)]
-    if bad:
-        raise RobotConfigError(
-            source, "limits.velocity", f"URDF has no positive velocity limit for {bad}; set one"
-        )
-    acc = np.full(nv, lim.default_acceleration)
-    for jn, a in lim.acceleration.items():
-        acc[names.index(jn)] = a
-    effort = _effort_limits(cfg, model, names, source)
-    rest = np.zeros(nv)
-    for jn, value in cfg.rest.items():
-        if jn in names:
-            rest[names.index(jn)] = value
-    if np.any(rest < lower - 1e-12) or np.any(rest > upper + 1e-12):
-        out = [names[i] for i in range(nv) if not lower[i] - 1e-12 <= rest[i] <= upper[i] + 1e-12]
-        raise RobotConfigError(source, f"rest.{out[0]}", "rest posture outside the joint limits")
-    rest = np.clip(rest, lower, upper)
-
     ee_joints = tuple(
         np.array([names.index(j) for j in ee.joints], dtype=int) for ee in cfg.end_effectors
     )
@@ -262,12 +233,12 @@ def build_robot(cfg: RobotConfig, config_path: Path) -> Robot:
         full_model=full,
         model=model,
         joint_names=names,
-        continuous=continuous,
-        lower=lower,
-        upper=upper,
-        velocity_limits=vel * lim.velocity_scale,
-        acceleration_limits=acc * lim.acceleration_scale,
-        effort_limits=effort,
+        continuous=limits.continuous,
+        lower=limits.lower,
+        upper=limits.upper,
+        velocity_limits=limits.velocity * lim.velocity_scale,
+        acceleration_limits=limits.acceleration * lim.acceleration_scale,
+        effort_limits=limits.effort,
         rest=rest,
         effector_frames=tuple(ee.tool_frame for ee in cfg.end_effectors),
         effector_frame_ids=tuple(model.getFrameId(ee.tool_frame) for ee in cfg.end_effectors),
@@ -275,37 +246,8 @@ def build_robot(cfg: RobotConfig, config_path: Path) -> Robot:
         approach_axes=np.array([ee.approach_axis for ee in cfg.end_effectors]),
         base_frame_id=model.getFrameId(cfg.base_frame),
     )
-    log.debug("robot %s: %d arm joints (%s)", cfg.name, nv, ", ".join(names))
+    log.debug("robot %s: %d arm joints (%s)", cfg.name, model.nv, ", ".join(names))
     return robot
-
-
-def _effort_limits(
-    cfg: RobotConfig, model: pin.Model, names: tuple[str, ...], source: str
-) -> np.ndarray:
-    """(nv,) effort limits of the arm joints [Nm or N]: the URDF's, the config's overrides.
-
-    A joint with no positive finite limit gets inf (unchecked).
-
-    Raises:
-        RobotConfigError: ``dynamics.effort_limits`` or ``dynamics.counterbalanced_joints``
-            names a joint that is not an arm joint.
-
-    """
-    dyn = cfg.dynamics
-    given = dyn.effort_limits
-    keys = [f"effort_limits.{jn}" for jn in given]
-    keys += [f"counterbalanced_joints[{i}]" for i in range(len(dyn.counterbalanced_joints))]
-    for key, jn in zip(keys, [*given, *dyn.counterbalanced_joints], strict=True):
-        if jn not in names:
-            raise RobotConfigError(
-                source,
-                f"dynamics.{key}",
-                str(UnknownNameError("arm joint", jn, f"robot {cfg.name}", list(names))),
-            )
-    effort = np.array(model.effortLimit, dtype=float)
-    for jn, value in given.items():
-        effort[names.index(jn)] = value
-    return np.where(np.isfinite(effort) & (effort > 0), effort, np.inf)
 
 
 def package_dirs(robot: Robot) -> list[str]:
