@@ -54,7 +54,6 @@ Version 1 files (absolute paths into the writer's install, no hashes) are read a
 from __future__ import annotations
 
 import json
-import math
 from dataclasses import asdict
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -64,6 +63,14 @@ import orjson
 
 from optgesture.errors import TrajectoryFormatError
 from optgesture.io.atomic import write_atomic
+from optgesture.io.document import (
+    audience_block,
+    clean,
+    effectors_block,
+    run_block,
+    schedule_block,
+    solver_block,
+)
 from optgesture.io.files import read_text
 from optgesture.io.integrity import content_hash
 from optgesture.io.migrate import migrate
@@ -78,26 +85,6 @@ REQUIRED = ("joint_names", "times", "positions", "velocities", "accelerations", 
 ARRAYS = ("positions", "velocities", "accelerations")
 
 
-def _clean(x: Any) -> Any:
-    """JSON-ready copy: arrays to lists, numpy scalars to Python, NaN/inf to None."""
-    if isinstance(x, dict):
-        return {str(k): _clean(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_clean(v) for v in x]
-    if isinstance(x, np.ndarray):
-        if x.dtype.kind == "f" and np.isfinite(x).all():
-            return x.tolist()  # Python floats already: no per-element pass (2 MB files)
-        return _clean(x.tolist())
-    if isinstance(x, np.bool_ | bool):
-        return bool(x)
-    if isinstance(x, np.integer):
-        return int(x)
-    if isinstance(x, float | np.floating):
-        v = float(x)
-        return v if math.isfinite(v) else None
-    return x
-
-
 def to_dict(result: Result, path: str | Path | None = None) -> dict[str, Any]:
     """The trajectory document of a result.
 
@@ -109,43 +96,8 @@ def to_dict(result: Result, path: str | Path | None = None) -> dict[str, Any]:
     """
     from optgesture import __version__
 
-    r, g, tm = result.robot, result.goals, result.timed
-    times = result.target_times
-    drawing = result.samples.drawn(g.indices)
-    effectors = []
-    for e, ee in enumerate(r.config.end_effectors):
-        targets = [
-            {
-                "tuple": m,
-                "sample": int(g.indices[m, e]),
-                "position": g.positions[m, e],
-                "normal": g.normals[m, e],
-                "rotation": g.rotations[m, e],
-                "time": float(times[m]),
-                "drawing": bool(drawing[m, e]),
-            }
-            for m in range(g.n_tuples)
-        ]
-        effectors.append(
-            {
-                "name": ee.name,
-                "frame": ee.tool_frame,
-                "approach_axis": ee.approach_axis,
-                "joints": list(ee.joints),
-                "controller": ee.controller or ee.name,
-                "action": ee.action or f"/{ee.controller or ee.name}/follow_joint_trajectory",
-                "targets": targets,
-            }
-        )
+    r, tm = result.robot, result.timed
     st = result.path.stats
-    run_keys = (
-        "solve_time",
-        "build_time",
-        "warm_start_time",
-        "total_solve_time",
-        "solver_built",
-        "discarded_solve_time",
-    )
     doc = {
         "format": FORMAT,
         "version": VERSION,
@@ -159,7 +111,7 @@ def to_dict(result: Result, path: str | Path | None = None) -> dict[str, Any]:
         "positions": tm.positions,
         "velocities": tm.velocities,
         "accelerations": tm.accelerations,
-        "end_effectors": effectors,
+        "end_effectors": effectors_block(result),
         "object": {
             "source": result.obj.source,
             "size": result.obj.size,
@@ -168,13 +120,7 @@ def to_dict(result: Result, path: str | Path | None = None) -> dict[str, Any]:
             "depiction": result.samples.depiction or None,
         },
         "spec": result.loaded.spec.model_dump(mode="json"),
-        "solver": {
-            k: v
-            if k != "attempts"
-            else [{a: b for a, b in att.items() if a not in run_keys} for att in v]
-            for k, v in st.items()
-            if k not in run_keys
-        },
+        "solver": solver_block(st),
         "timing": {
             "duration": tm.duration,
             "minimal_duration": tm.minimal_duration,
@@ -182,9 +128,9 @@ def to_dict(result: Result, path: str | Path | None = None) -> dict[str, Any]:
             "duration_feasible": tm.duration_feasible,
             "limit_scale": tm.limit_scale,
             "rate": result.loaded.spec.timing.rate,
-            **_schedule(result),
+            **schedule_block(result),
         },
-        "audience": _audience(result),
+        "audience": audience_block(result),
         "fit": fit_block(result),
         "degradation": list(getattr(result, "degradation", [])),
         "verification": {
@@ -193,33 +139,11 @@ def to_dict(result: Result, path: str | Path | None = None) -> dict[str, Any]:
             "targets": list(result.report.targets),
             "metrics": result.report.metrics,
         },
-        "run": {k: st[k] for k in run_keys if k in st},
+        "run": run_block(st),
     }
-    doc = _clean(doc)
+    doc = clean(doc)
     doc["verification"]["content_hash"] = content_hash(doc)
     return doc
-
-
-def _schedule(result: Result) -> dict[str, Any]:
-    """Phases, sync points and speech of the timing block (empty without a schedule)."""
-    plan = getattr(result, "schedule", None)
-    if plan is None:
-        return {}
-    out: dict[str, Any] = {
-        "phases": dict(plan.phases),
-        "stroke": list(plan.stroke),
-        "sync_points": dict(plan.sync_points),
-        "stroke_budget": plan.budget,
-    }
-    if plan.speech is not None:
-        out["speech"] = {
-            "start": plan.speech_start,
-            "keyword": plan.speech.words[plan.speech.keyword].text,
-            "keyword_index": plan.speech.keyword,
-            "estimated": plan.speech.estimated,
-            "words": plan.words(),
-        }
-    return out
 
 
 def fit_block(result: Result) -> dict[str, Any]:
@@ -233,24 +157,12 @@ def fit_block(result: Result) -> dict[str, Any]:
     }
 
 
-def _audience(result: Result) -> dict[str, Any]:
-    """The viewers (eye positions in the base frame [m], weights) and how they combine."""
-    aud = getattr(result, "audience", None)
-    if aud is None:
-        return {}
-    return {
-        "combine": aud.combine,
-        "viewers": [{"position": v.eye, "weight": v.weight} for v in aud.viewers],
-        "view_direction": aud.direction,
-    }
-
-
 def _rows(values: list) -> str:
     """A sampled array as JSON, one sample per line.
 
     orjson writes the shortest text that reads back to the same float, as the json module
     does, 13x faster (3 ms against 32 ms for 2200 x 14 numbers). The values are
-    :func:`_clean` (no NaN: orjson would write null where json refuses).
+    (:func:`optgesture.io.document.clean`: no NaN: orjson would write null where json refuses).
     """
     text = orjson.dumps(values).decode()
     if text.startswith("[["):  # (T, nv): a line per row
