@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 
 from optgesture.batch import DaskBackend, InProcess, LocalPool, collect, make_job, read_index
-from optgesture.batch.runner import ROW_FILE, check_writable, run_batch
+from optgesture.batch.outputs import ROW_FILE
+from optgesture.batch.runner import check_writable, run_batch
 from optgesture.batch.worker import Outcome, run_job
 from optgesture.errors import (
     FolderLockedError,

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from optgesture.batch import DaskBackend, InProcess, LocalPool
-from optgesture.batch.runner import ROW_FILE, finished_row, plan_warm_start, run_batch
+from optgesture.batch.outputs import ROW_FILE
+from optgesture.batch.runner import finished_row, plan_warm_start, run_batch
 from optgesture.batch.warm import KNOTS_FILE, anchors, group_key, parse_knots, read_knots
 from optgesture.errors import OptGestureError
 from optgesture.io.trajectory import read_trajectory

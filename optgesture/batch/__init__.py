@@ -4,7 +4,8 @@
 - :mod:`~optgesture.batch.jobs`: the command line's SPECS (files, folders, globs) -> jobs.
 - :mod:`~optgesture.batch.worker`: one job -> its index row and its files' text.
 - :mod:`~optgesture.batch.backends`: in-process, local process pool, Dask.
-- :mod:`~optgesture.batch.runner`: skip finished problems, write outputs atomically, index.
+- :mod:`~optgesture.batch.runner`: skip finished problems, run the rest, write the index.
+- :mod:`~optgesture.batch.outputs`: a problem's files, written atomically, its row last.
 """
 
 from optgesture.batch.backends import Backend, DaskBackend, InProcess, LocalPool, make_backend

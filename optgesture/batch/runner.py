@@ -27,7 +27,6 @@ import contextlib
 import dataclasses
 import json
 import logging
-import os
 import time
 from collections import Counter
 from collections.abc import Callable
@@ -37,18 +36,24 @@ from typing import Any
 
 from optgesture.batch.backends import Backend, Task
 from optgesture.batch.index import write_index
+from optgesture.batch.outputs import (
+    ROW_FILE,
+    WRITE_FAILED,
+    reason,
+    remove_partial,
+    write_failed,
+    write_outcome,
+)
 from optgesture.batch.sweep import Job
 from optgesture.batch.warm import KNOTS_FILE, MODES, anchors, depend, parse_knots, read_knots
-from optgesture.batch.worker import UNVERIFIED_FILE, VERIFIED_FILE, Outcome, run_job
+from optgesture.batch.worker import Outcome, run_job
 from optgesture.errors import OptGestureError, OutputWriteError
 from optgesture.io.atomic import write_atomic
 from optgesture.io.lock import FolderLock
 
 log = logging.getLogger(__name__)
 
-ROW_FILE = "row.json"
 INDEX_FILE = "index.csv"
-WRITE_FAILED = "write_failed"
 #: problems in a row whose files cannot be written before a batch stops (nothing can be)
 WRITE_FAILURES_TO_STOP = 3
 
@@ -101,16 +106,6 @@ def check_writable(folder: Path) -> None:
         ) from None
 
 
-def remove_partial(folder: Path) -> int:
-    """Delete the temporary files a killed run left (``.<name>.<random>.tmp``); their count."""
-    n = 0
-    for tmp in [*folder.glob(".*.tmp"), *folder.glob("*/.*.tmp")]:
-        with contextlib.suppress(FileNotFoundError):
-            tmp.unlink()
-            n += 1
-    return n
-
-
 def finished_row(
     folder: Path, job: Job, retry_failed: bool = False, anchor: bool = False
 ) -> dict[str, Any] | None:
@@ -144,48 +139,6 @@ def finished_row(
     return row
 
 
-def write_outcome(folder: Path, outcome: Outcome) -> None:
-    """Write a job's files, then its row with their sizes (atomically, in that order).
-
-    Raises:
-        OSError: a file cannot be written (a full disk); the files written for this outcome
-            and the problem's ``row.json`` are removed: it is not finished.
-
-    """
-    target = folder / outcome.row["name"]
-    sizes: dict[str, int] = {}
-    try:
-        target.mkdir(parents=True, exist_ok=True)
-        for name, text in outcome.files.items():
-            sizes[name] = write_atomic(target / name, text).stat().st_size
-        for stale in (VERIFIED_FILE, UNVERIFIED_FILE, KNOTS_FILE):  # an earlier run's
-            if stale not in outcome.files:
-                with contextlib.suppress(FileNotFoundError):
-                    os.unlink(target / stale)
-        row = {**outcome.row, "files": sizes}
-        write_atomic(target / ROW_FILE, json.dumps(row, indent=1, default=str) + "\n")
-    except OSError:
-        for name in [*sizes, ROW_FILE]:
-            with contextlib.suppress(OSError):
-                os.unlink(target / name)
-        raise
-
-
-def _reason(exc: OSError) -> str:
-    text = exc.strerror or str(exc)
-    return text[:1].lower() + text[1:]
-
-
-def write_failed(outcome: Outcome, exc: OSError) -> Outcome:
-    """The outcome of a problem whose files could not be written (its status ``write_failed``)."""
-    row = {k: v for k, v in outcome.row.items() if k != "trajectory"}
-    was = row.get("status")
-    row.update(
-        status=WRITE_FAILED, message=f"{was}, but its files cannot be written: {_reason(exc)}"
-    )
-    return Outcome(row)
-
-
 def plan_warm_start(jobs: list[Job], warm_start: str) -> tuple[list[Job], set[str]]:
     """The jobs as they run (warm-started ones depend on their anchor), and the anchors' names.
 
@@ -206,7 +159,7 @@ def plan_warm_start(jobs: list[Job], warm_start: str) -> tuple[list[Job], set[st
     return planned, {a.name for a in anchor_of.values()}
 
 
-def run_batch(
+def run_batch(  # 8 parameters: the batch, its folder and backend, and keyword options
     jobs: list[Job],
     folder: Path,
     backend: Backend,
@@ -243,9 +196,7 @@ def run_batch(
     jobs, is_anchor = plan_warm_start(jobs, warm_start)
     check_writable(folder)
     with FolderLock(folder):
-        return _run_locked(
-            jobs, is_anchor, folder, backend, retry_failed, on_start, on_outcome, task
-        )
+        return _Run(jobs, is_anchor, folder, backend, task, on_outcome).all(retry_failed, on_start)
 
 
 def _stop(
@@ -253,84 +204,90 @@ def _stop(
 ) -> str:
     written = sum(r.get("status") != WRITE_FAILED for r in rows.values())
     return (
-        f"{folder}: {what}{_reason(exc)}; {written} of {total} problems written, "
+        f"{folder}: {what}{reason(exc)}; {written} of {total} problems written, "
         "run the batch again to resume"
     )
 
 
-def _run_locked(
-    jobs: list[Job],
-    is_anchor: set[str],
-    folder: Path,
-    backend: Backend,
-    retry_failed: bool,
-    on_start: Callable[[int, int], None] | None,
-    on_outcome: Callable[[Job, Outcome], None] | None,
-    task: Task,
-) -> Summary:
-    t0 = time.perf_counter()
-    if remove_partial(folder):
-        log.info("removed the temporary files of an interrupted run")
-    rows: dict[str, dict[str, Any]] = {}
-    todo: list[Job] = []
-    for job in jobs:
-        row = finished_row(folder, job, retry_failed, job.name in is_anchor)
-        if row is None:
-            todo.append(job)
-        else:
-            rows[job.name] = row
-    summary = Summary([], skipped=list(rows))
-    if on_start is not None:
-        on_start(len(todo), len(rows))
-    log.info("%d problems to run, %d finished earlier", len(todo), len(rows))
-    knots: dict[str, Any] = {}
-    unwritten = 0  # problems in a row whose files could not be written
+@dataclass
+class _Run:
+    """One run of a batch in its locked folder: the rows so far, the anchors' knots."""
 
-    def run(part: list[Job]) -> None:
-        nonlocal unwritten
+    jobs: list[Job]
+    is_anchor: set[str]
+    folder: Path
+    backend: Backend
+    task: Task
+    on_outcome: Callable[[Job, Outcome], None] | None
+    rows: dict[str, dict[str, Any]] = field(default_factory=dict)
+    knots: dict[str, Any] = field(default_factory=dict)
+    summary: Summary = field(default_factory=lambda: Summary([]))
+    unwritten: int = 0  # problems in a row whose files could not be written
+
+    def all(self, retry_failed: bool, on_start: Callable[[int, int], None] | None) -> Summary:
+        """Run the jobs not finished earlier, the anchors first; write the index at the end."""
+        jobs, folder, rows = self.jobs, self.folder, self.rows
+        t0 = time.perf_counter()
+        if remove_partial(folder):
+            log.info("removed the temporary files of an interrupted run")
+        todo: list[Job] = []
+        for job in jobs:
+            row = finished_row(folder, job, retry_failed, job.name in self.is_anchor)
+            if row is None:
+                todo.append(job)
+            else:
+                rows[job.name] = row
+        summary = self.summary = Summary([], skipped=list(rows))
+        if on_start is not None:
+            on_start(len(todo), len(rows))
+        log.info("%d problems to run, %d finished earlier", len(todo), len(rows))
+        stopped: BaseException | None = None
+        try:
+            self.run([j for j in todo if j.name in self.is_anchor])
+            self.run([self.warmed(j) for j in todo if j.name not in self.is_anchor])
+        except BaseException as exc:  # an interrupt, or nothing can be written
+            stopped = exc
+            raise
+        finally:
+            summary.rows = [rows[j.name] for j in jobs if j.name in rows]
+            summary.wall_time = time.perf_counter() - t0
+            try:
+                summary.index = write_index(folder / INDEX_FILE, summary.rows)
+            except OSError as exc:
+                if stopped is None:
+                    msg = _stop(folder, f"cannot write {INDEX_FILE}: ", exc, rows, len(jobs))
+                    raise OutputWriteError(msg) from None  # nothing else in flight
+                log.warning("cannot write %s: %s", INDEX_FILE, reason(exc))
+        return summary
+
+    def run(self, part: list[Job]) -> None:
+        """Run some jobs on the backend and write each one's files as it finishes."""
         if not part:
             return
-        for job, outcome in backend.run(part, task):
+        for job, outcome in self.backend.run(part, self.task):
             files = outcome.files
             try:
-                write_outcome(folder, outcome)
-                unwritten = 0
+                write_outcome(self.folder, outcome)
+                self.unwritten = 0
             except OSError as exc:
-                log.warning("%s: cannot write its files: %s", job.name, _reason(exc))
+                log.warning("%s: cannot write its files: %s", job.name, reason(exc))
                 outcome = write_failed(outcome, exc)
-                rows[job.name] = outcome.row
-                unwritten += 1
-                if unwritten >= WRITE_FAILURES_TO_STOP:
-                    raise OutputWriteError(_stop(folder, "", exc, rows, len(jobs))) from None
-            rows[job.name] = outcome.row
-            summary.ran.append(job.name)
-            if job.name in is_anchor:
-                knots[job.name] = parse_knots(files.get(KNOTS_FILE, ""))
-            if on_outcome is not None:
-                on_outcome(job, outcome)
+                self.rows[job.name] = outcome.row
+                self.unwritten += 1
+                if self.unwritten >= WRITE_FAILURES_TO_STOP:
+                    msg = _stop(self.folder, "", exc, self.rows, len(self.jobs))
+                    raise OutputWriteError(msg) from None
+            self.rows[job.name] = outcome.row
+            self.summary.ran.append(job.name)
+            if job.name in self.is_anchor:
+                self.knots[job.name] = parse_knots(files.get(KNOTS_FILE, ""))
+            if self.on_outcome is not None:
+                self.on_outcome(job, outcome)
 
-    def warmed(job: Job) -> Job:
+    def warmed(self, job: Job) -> Job:
+        """The job starting from its anchor's knots (read back if it finished earlier)."""
         if job.warm_from is None:
             return job
-        if job.warm_from not in knots:  # finished in an earlier run
-            knots[job.warm_from] = read_knots(folder / job.warm_from)
-        return dataclasses.replace(job, initial=knots[job.warm_from])
-
-    stopped: BaseException | None = None
-    try:
-        run([j for j in todo if j.name in is_anchor])
-        run([warmed(j) for j in todo if j.name not in is_anchor])
-    except BaseException as exc:  # an interrupt, or nothing can be written
-        stopped = exc
-        raise
-    finally:
-        summary.rows = [rows[j.name] for j in jobs if j.name in rows]
-        summary.wall_time = time.perf_counter() - t0
-        try:
-            summary.index = write_index(folder / INDEX_FILE, summary.rows)
-        except OSError as exc:
-            if stopped is None:
-                msg = _stop(folder, f"cannot write {INDEX_FILE}: ", exc, rows, len(jobs))
-                raise OutputWriteError(msg) from None  # nothing else in flight
-            log.warning("cannot write %s: %s", INDEX_FILE, _reason(exc))
-    return summary
+        if job.warm_from not in self.knots:  # finished in an earlier run
+            self.knots[job.warm_from] = read_knots(self.folder / job.warm_from)
+        return dataclasses.replace(job, initial=self.knots[job.warm_from])
