@@ -64,7 +64,7 @@ if str(ROOT) not in sys.path:
 from common import cache_folder, machine, print_footer, run_main  # noqa: E402 - benchmarks/common.py
 
 from optgesture.batch import DaskBackend, Job, LocalPool, make_job, run_job  # noqa: E402
-from optgesture.batch.backends import Backend  # noqa: E402
+from optgesture.batch.backend import Backend  # noqa: E402
 from optgesture.batch.warm import KNOTS_FILE, depend, parse_knots  # noqa: E402
 from optgesture.errors import MissingExtraError, SchedulerError  # noqa: E402
 from optgesture.optimize import problem  # noqa: E402

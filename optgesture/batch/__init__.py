@@ -3,12 +3,15 @@
 - :mod:`~optgesture.batch.sweep`: a sweep file -> a grid of jobs (stable, readable names).
 - :mod:`~optgesture.batch.jobs`: the command line's SPECS (files, folders, globs) -> jobs.
 - :mod:`~optgesture.batch.worker`: one job -> its index row and its files' text.
-- :mod:`~optgesture.batch.backends`: in-process, local process pool, Dask.
+- :mod:`~optgesture.batch.backend`: what a backend offers; :mod:`~optgesture.batch.backends`:
+  in-process, local process pool; :mod:`~optgesture.batch.cluster`: Dask.
 - :mod:`~optgesture.batch.runner`: skip finished problems, run the rest, write the index.
 - :mod:`~optgesture.batch.outputs`: a problem's files, written atomically, its row last.
 """
 
-from optgesture.batch.backends import Backend, DaskBackend, InProcess, LocalPool, make_backend
+from optgesture.batch.backend import Backend
+from optgesture.batch.backends import InProcess, LocalPool, make_backend
+from optgesture.batch.cluster import DaskBackend
 from optgesture.batch.index import read_index
 from optgesture.batch.jobs import collect
 from optgesture.batch.runner import Summary, run_batch

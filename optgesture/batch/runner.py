@@ -34,7 +34,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from optgesture.batch.backends import Backend, Task
+from optgesture.batch.backend import Backend, Task
 from optgesture.batch.index import write_index
 from optgesture.batch.outputs import (
     ROW_FILE,
