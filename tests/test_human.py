@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from optgesture.errors import DurationError, OptGestureError
-from optgesture.timing import gain, human
+from optgesture.timing import gain, pace
 from optgesture.timing.human import HOLD, RAMP, human_timing
 
 L = 0.5  # [m] both links
@@ -68,7 +68,7 @@ def _power_law_fit(**kw) -> tuple[float, float]:
 
 def test_an_ellipse_follows_the_two_thirds_power_law(monkeypatch):
     # the law alone (the joints never set the pace)
-    monkeypatch.setattr(human, "JOINT_PACE", 0.0)
+    monkeypatch.setattr(pace, "JOINT_PACE", 0.0)
     beta, r = _power_law_fit()
     assert beta == pytest.approx(-1 / 3, abs=0.02)
     assert r < -0.99
@@ -138,7 +138,7 @@ def test_the_hands_hold_at_a_corner_stop():
 
 
 def test_one_tempo_times_equal_sides_alike(monkeypatch):
-    monkeypatch.setattr(human, "GAIN", False)
+    monkeypatch.setattr(pace, "GAIN", False)
     side = np.linspace(0.0, 0.2, 6)
     pts = np.concatenate(
         [np.stack([0.5 + side, 0.1 + 0 * side], 1), np.stack([0.7 + 0 * side, 0.1 + side], 1)[1:]]
@@ -158,7 +158,7 @@ def tight_knots() -> np.ndarray:
 
 def test_a_varying_gain_is_faster_than_one_tempo_at_a_tight_spot(monkeypatch):
     X = tight_knots()
-    monkeypatch.setattr(human, "GAIN", False)
+    monkeypatch.setattr(pace, "GAIN", False)
     tempo = stroke(X)[0].duration
     monkeypatch.undo()
     timed, _ = stroke(X)
@@ -175,7 +175,7 @@ def test_a_varying_gain_is_faster_than_one_tempo_at_a_tight_spot(monkeypatch):
 
 def test_the_gain_stays_one_tempo_where_varying_it_would_roughen_the_speed(monkeypatch):
     X = tight_knots()
-    monkeypatch.setattr(human, "GAIN", False)
+    monkeypatch.setattr(pace, "GAIN", False)
     tempo = stroke(X)[0].duration
     monkeypatch.undo()
     monkeypatch.setattr(gain, "MIN_SPARC", 0.0)  # no speed profile is that smooth
