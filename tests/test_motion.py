@@ -11,9 +11,8 @@ from optgesture.timing.motion import (
     hand_kinematics,
     measure_hand,
     power_law,
-    sparc,
-    speed_peaks,
 )
+from optgesture.timing.smoothness import sparc, speed_peaks
 
 RATE = 200.0
 

@@ -13,7 +13,7 @@ import optgesture
 from optgesture.io import atomic
 from optgesture.io.trajectory import read_trajectory, write_trajectory
 from optgesture.spec import spec_from_dict
-from optgesture.timing import motion
+from optgesture.timing import smoothness
 from optgesture.viz import plots, speed
 from tests.utils import PROBLEMS, ROOT, baseline_problem
 
@@ -265,5 +265,5 @@ def test_speed_plot_data_is_the_hands_speed(doc):
     # the stroke's SPARC from the document's own samples: the metric's, within its sampling
     m = doc["verification"]["metrics"]
     for k, name in enumerate(names):
-        own = motion.sparc(sp[inside, k], 1 / (t[1] - t[0]))
+        own = smoothness.sparc(sp[inside, k], 1 / (t[1] - t[0]))
         assert own == pytest.approx(m[f"stroke_sparc_{name}"], abs=0.05)

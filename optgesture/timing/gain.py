@@ -23,7 +23,7 @@ took 6.41 -> 4.73 s (TOPP-RA 3.65 s), the traced box 8.10 -> 6.66 s, the torus 1
 
 A varying gain speeds the hands up and slows them down along a stroke, which a spectral
 arc length reads as several movements: the variation is taken to the first power of
-:data:`BLENDS` whose hands' SPARC (:func:`optgesture.timing.motion.sparc`) stays at least
+:data:`BLENDS` whose hands' SPARC (:func:`optgesture.timing.smoothness.sparc`) stays at least
 :data:`MIN_SPARC`, or the one tempo's where that is lower (iCub's ball and the PR2's cone,
 at -1.98 with one tempo, keep it).
 """
@@ -38,7 +38,7 @@ from scipy.ndimage import gaussian_filter1d, maximum_filter1d
 
 from optgesture.timing.clock import ClockedPath, clocked
 from optgesture.timing.minjerk import inverse
-from optgesture.timing.motion import SPARC_CUTOFF, sparc
+from optgesture.timing.smoothness import SPARC_CUTOFF, sparc
 
 #: Width of the running maximum of the local need, a share of the stroke piece's clock (0.05:
 #: the ball 7.3 s, the clock bending too fast; 0.2: 5.2 s) [-].

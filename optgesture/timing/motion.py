@@ -4,12 +4,14 @@ Human movements are smooth (one bell of speed per stroke, a high spectral arc le
 slow down where the path bends (speed ~ curvature^(-1/3), the two-thirds power law); these
 figures measure that of the hands, whatever timing made the trajectory (reported, not judged):
 
-- :func:`sparc`: the spectral arc length of the hand speed (Balasubramanian, Melendez-Calderon,
-  Roby-Brami and Burdet 2015, J NeuroEng Rehabil 12:112), with the paper's parameters: cutoff
-  10 Hz, amplitude threshold 0.05, zero-padding 4 powers of two above the next one. Closer to
-  0 is smoother; a minimum-jerk bell scores -1.41, and every added sub-movement lowers it.
-- :func:`speed_peaks`: local maxima of the hand speed, each standing out by
-  :data:`PEAK_PROMINENCE` of the peak speed (``scipy.signal.find_peaks``).
+- :func:`~optgesture.timing.smoothness.sparc`: the spectral arc length of the hand speed
+  (Balasubramanian, Melendez-Calderon, Roby-Brami and Burdet 2015, J NeuroEng Rehabil
+  12:112), with the paper's parameters: cutoff 10 Hz, amplitude threshold 0.05, zero-padding
+  4 powers of two above the next one. Closer to 0 is smoother; a minimum-jerk bell scores
+  -1.41, and every added sub-movement lowers it.
+- :func:`~optgesture.timing.smoothness.speed_peaks`: local maxima of the hand speed, each
+  standing out by :data:`~optgesture.timing.smoothness.PEAK_PROMINENCE` of the peak speed
+  (``scipy.signal.find_peaks``).
 - :func:`power_law`: the slope of log speed against log curvature of the hand's path (humans:
   -1/3) and its Pearson r, over the samples where the hand moves at :data:`REST_SPEED` of its
   peak speed or more. A path whose curvature hardly varies (a circle) leaves the slope
@@ -37,23 +39,15 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.signal import find_peaks
 from scipy.stats import linregress
 
 from optgesture.legibility.drawn import drawn_mask
+from optgesture.timing.smoothness import sparc, speed_peaks
 
 if TYPE_CHECKING:
     from optgesture.robot.model import Robot
     from optgesture.timing.timed import TimedPath
 
-#: [Hz] cutoff of the speed spectrum taken by :func:`sparc`.
-SPARC_CUTOFF = 10.0
-#: Amplitude (of the normalized spectrum) below which its high end is cut [-].
-SPARC_THRESHOLD = 0.05
-#: Zero-padding: the FFT length is 2^(ceil(log2 T) + SPARC_PADDING).
-SPARC_PADDING = 4
-#: Prominence of a speed peak, as a fraction of the peak speed [-].
-PEAK_PROMINENCE = 0.1
 #: Samples slower than this fraction of the peak speed are left out of the power law [-].
 REST_SPEED = 0.15
 #: Least 10-90% range of ln curvature for a power-law fit (ln 2: a factor 2) [-].
@@ -64,67 +58,6 @@ HUMAN_EXPONENT = -1.0 / 3.0
 MOTION_RATE = 200.0
 #: The figures given per hand (``<key>_<hand>``) and combined.
 KEYS = ("stroke_sparc", "stroke_speed_peaks", "power_law_exponent", "power_law_r")
-
-
-def sparc(
-    speed: np.ndarray,
-    rate: float,
-    cutoff: float = SPARC_CUTOFF,
-    threshold: float = SPARC_THRESHOLD,
-    padding: int = SPARC_PADDING,
-) -> float:
-    """Spectral arc length of a speed profile [-] (closer to 0 is smoother).
-
-    The arc length of the normalized magnitude spectrum ``|V(f)| / |V(0)|`` up to the last
-    frequency below ``cutoff`` where it is still ``>= threshold``, the frequency axis scaled
-    to [0, 1]; negative.
-
-    Args:
-        speed: (T,) speed samples, uniform in time [m/s] (any unit).
-        rate: their sample rate [Hz].
-        cutoff: highest frequency taken [Hz].
-        threshold: amplitude that ends the spectrum taken [-].
-        padding: zero-padding, in powers of two above the next one.
-
-    Returns:
-        The SPARC, or NaN for a profile that does not move.
-
-    """
-    v = np.asarray(speed, float)
-    if len(v) < 2 or not np.any(v > 0):
-        return math.nan
-    nfft = 2 ** (math.ceil(math.log2(len(v))) + padding)
-    freq = np.fft.rfftfreq(nfft, 1.0 / rate)
-    mag = np.abs(np.fft.rfft(v, nfft))
-    mag /= mag.max()
-    keep = freq <= cutoff
-    freq, mag = freq[keep], mag[keep]
-    above = np.flatnonzero(mag >= threshold)
-    freq, mag = freq[above[0] : above[-1] + 1], mag[above[0] : above[-1] + 1]
-    if len(freq) < 2:
-        return 0.0
-    df = np.diff(freq) / (freq[-1] - freq[0])
-    return -float(np.sum(np.hypot(df, np.diff(mag))))
-
-
-def speed_peaks(speed: np.ndarray, prominence: float = PEAK_PROMINENCE) -> int:
-    """Local maxima of a speed profile that stand out by ``prominence`` of its peak.
-
-    Args:
-        speed: (T,) speed samples [m/s].
-        prominence: least prominence, as a fraction of the peak speed [-].
-
-    Returns:
-        The number of peaks (0 for a profile that does not move). A profile is taken as
-        starting and ending at rest, so a maximum at either end counts.
-
-    """
-    v = np.asarray(speed, float)
-    top = float(v.max()) if len(v) else 0.0
-    if top <= 0:
-        return 0
-    found, _ = find_peaks(np.concatenate([[0.0], v, [0.0]]), prominence=prominence * top)
-    return len(found)
 
 
 @dataclass(frozen=True)
