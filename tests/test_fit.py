@@ -11,15 +11,8 @@ from optgesture.io.trajectory import read_trajectory, to_dict, write_trajectory
 from optgesture.robot.model import load_robot
 from optgesture.say import choose, gesture_spec
 from optgesture.spec import spec_from_dict
-from optgesture.timing.fit import (
-    EFFECTIVE,
-    MARGIN,
-    FitStep,
-    measured,
-    next_fit,
-    steps_from,
-    summary,
-)
+from optgesture.timing.fit import EFFECTIVE, MARGIN, measured, next_fit, summary
+from optgesture.timing.fit_step import FitStep, steps_from
 from optgesture.timing.phases import Schedule
 from tests.test_cli import assert_bad_input, invoke, plain_consoles  # noqa: F401 (a fixture)
 from tests.utils import DATA, check_spec, is_one_line, write_yaml

@@ -36,7 +36,7 @@ Format ``optgesture.trajectory`` version 2, one JSON object:
   or null without a budget) and ``steps``: the fitting steps taken over the stroke budget
   before any degradation (:mod:`optgesture.timing.fit`: lever, key, before, after, bound,
   stroke_before, stroke_after, budget, why); files written before it have none (read back
-  by :func:`optgesture.timing.fit.steps_from`)
+  by :func:`optgesture.timing.fit_step.steps_from`)
 - ``degradation``: the steps taken when the shape could not be traced as given (step,
   failure, why, key, from, to); ``spec`` is then the degraded spec (and fitted)
 - ``verification``: ``passed``, ``checks`` (name, passed, value, limit, detail), ``targets``
