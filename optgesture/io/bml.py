@@ -21,13 +21,14 @@ utterance's (the robot may speak first)::
     </bml>
 
 Sync point attributes are spelt as BML 1.0 does (:data:`BML_SYNC`: ``strokeStart``,
-``strokeEnd``); the trajectory document and :func:`read_bml`'s result keep the document's
-names (:data:`SYNC_POINTS`: ``stroke_start``, ``stroke_end``). ``lexeme`` is the trajectory's
-``name``: BML 1.0 gesture lexemes are an open set naming entries of the realizer's gesture
-lexicon, where an integrator registers the trajectory (``optgesture:trajectory``, relative to
-the BML file); a realizer that knows neither reports an unknown lexeme instead of playing a
-canned gesture (as ``BEAT`` would). ``mode`` is ``BOTH_HANDS``, or ``LEFT_HAND`` /
-``RIGHT_HAND`` when only the ``left`` or ``right`` end-effector has targets.
+``strokeEnd``); the trajectory document and the result of
+:func:`~optgesture.io.bml_read.read_bml` keep the document's names (:data:`SYNC_POINTS`:
+``stroke_start``, ``stroke_end``). ``lexeme`` is the trajectory's ``name``: BML 1.0 gesture
+lexemes are an open set naming entries of the realizer's gesture lexicon, where an integrator
+registers the trajectory (``optgesture:trajectory``, relative to the BML file); a realizer that
+knows neither reports an unknown lexeme instead of playing a canned gesture (as ``BEAT`` would).
+``mode`` is ``BOTH_HANDS``, or ``LEFT_HAND`` / ``RIGHT_HAND`` when only the ``left`` or
+``right`` end-effector has targets.
 
 Sync points (:func:`sync_points`), from the target times ``t_1 <= ... <= t_m`` (the distinct
 ``end_effectors[*].targets[*].time``, in s) and the duration ``T`` (the last sample time):
@@ -225,86 +226,3 @@ def write_bml(
     out = write_atomic(path, buf.getvalue() + b"\n")
     logger.info("wrote %s", out)
     return out
-
-
-def _time(gesture: ET.Element, name: str, src: str) -> float:
-    """A sync point's block time [s]: the core attribute's number, else the extension's."""
-    bml = BML_SYNC[name]
-    for key in (f"{{{OPTGESTURE_NS}}}{bml}", bml):
-        value = gesture.get(key)
-        if value is None:
-            continue
-        try:
-            return float(value)
-        except ValueError:
-            if key == bml and f"{{{OPTGESTURE_NS}}}{bml}" not in gesture.attrib:
-                raise TrajectoryFormatError(
-                    f"{src}: the gesture's {bml} is not a time in seconds: {value!r}"
-                ) from None
-    raise TrajectoryFormatError(f"{src}: the gesture has no {bml} sync point")
-
-
-def read_bml(path: str | Path) -> dict[str, Any]:
-    """Read a BML file written by export (its first ``<gesture>`` and ``<speech>``).
-
-    Args:
-        path: the BML file.
-
-    Returns:
-        ``bml_id``, ``character_id`` (or None), ``gesture_id``, ``lexeme``, ``mode`` (or
-        None), ``trajectory`` (the ``optgesture:trajectory`` reference, or None),
-        ``sync_points``: sync point name (:data:`SYNC_POINTS`) -> time [s] in trajectory
-        time (from the gesture's start), ``references``: BML sync point name -> the core
-        attribute's text (a time or a sync reference), and ``speech``: None, or ``id``,
-        ``start`` [s] in trajectory time, ``text`` (without markers) and ``keyword`` (the
-        word after the ``kw`` marker).
-
-    Raises:
-        TrajectoryFormatError: unreadable, not XML (truncated?), not a BML 1.0 block, no
-            gesture, or a sync point missing or not a number; one line naming the file.
-
-    """
-    src = str(path)
-    try:
-        raw = Path(path).read_bytes()
-    except FileNotFoundError:
-        raise TrajectoryFormatError(f"{src}: file not found") from None
-    except OSError as exc:
-        raise TrajectoryFormatError(f"{src}: cannot read ({exc.__class__.__name__})") from None
-    try:
-        root = ET.fromstring(raw)
-    except ET.ParseError as exc:
-        line, col = exc.position
-        raise TrajectoryFormatError(
-            f"{src}: not valid XML (truncated?) at line {line}, column {col + 1}"
-        ) from None
-    if root.tag != f"{{{BML_NS}}}bml":
-        raise TrajectoryFormatError(f"{src}: not a BML 1.0 block (root element {root.tag!r})")
-    gesture = root.find(f"{{{BML_NS}}}gesture")
-    if gesture is None:
-        raise TrajectoryFormatError(f"{src}: no <gesture> in the BML block")
-    block = {name: _time(gesture, name, src) for name in SYNC_POINTS}
-    origin = block["start"]
-    speech = root.find(f"{{{BML_NS}}}speech")
-    said = None
-    if speech is not None:
-        text = speech.find(f"{{{BML_NS}}}text")
-        marker = text.find(f"{{{BML_NS}}}sync") if text is not None else None
-        after = (marker.tail or "") if marker is not None else ""
-        said = {
-            "id": speech.get("id"),
-            "start": float(speech.get("start", "0")) - origin,
-            "text": "".join(text.itertext()) if text is not None else "",
-            "keyword": after.split()[0].strip(".,;:!?") if after.split() else None,
-        }
-    return {
-        "bml_id": root.get("id"),
-        "character_id": root.get("characterId"),
-        "gesture_id": gesture.get("id"),
-        "lexeme": gesture.get("lexeme"),
-        "mode": gesture.get("mode"),
-        "trajectory": gesture.get(f"{{{OPTGESTURE_NS}}}trajectory"),
-        "sync_points": {name: t - origin for name, t in block.items()},
-        "references": {BML_SYNC[n]: gesture.get(BML_SYNC[n]) for n in SYNC_POINTS},
-        "speech": said,
-    }

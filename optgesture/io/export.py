@@ -34,7 +34,8 @@ from pathlib import Path
 from typing import Any
 
 from optgesture.errors import IntegrityError, UnknownNameError, VerificationError
-from optgesture.io.bml import read_bml, sync_points, write_bml
+from optgesture.io.bml import sync_points, write_bml
+from optgesture.io.bml_read import read_bml
 from optgesture.io.controllers import controller as find_controller
 from optgesture.io.controllers import controllers
 from optgesture.io.csv_table import read_csv, write_csv
