@@ -40,7 +40,8 @@ from optgesture.io.controllers import controller as find_controller
 from optgesture.io.controllers import controllers
 from optgesture.io.csv_table import read_csv, write_csv
 from optgesture.io.integrity import recheck
-from optgesture.io.ros import ROS_VERSIONS, goal_path, read_ros, write_ros
+from optgesture.io.ros import ROS_VERSIONS, goal_path, write_ros
+from optgesture.io.ros_read import read_ros
 from optgesture.io.samples import from_document, resample
 
 logger = logging.getLogger(__name__)

@@ -32,7 +32,7 @@ from typing import Any
 import yaml
 
 from optgesture.errors import OptGestureError
-from optgesture.io.ros import read_ros
+from optgesture.io.ros_read import read_ros
 
 TIMEOUT = 5.0  # [s] waiting for an action server
 _Loader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
@@ -63,7 +63,7 @@ class Goal:
 
 
 def load_goals(paths: Sequence[str | Path], action: str | None = None) -> list[Goal]:
-    """Read and check goal files (:func:`~optgesture.io.ros.read_ros`).
+    """Read and check goal files (:func:`~optgesture.io.ros_read.read_ros`).
 
     Raises:
         PlayerError: a file is not a goal file, names no action and ``action`` is None,
