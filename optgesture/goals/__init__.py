@@ -1,5 +1,6 @@
 """Goal poses: sample placement, hand orientation, n-tuple grouping and ordering."""
 
+from optgesture.goals.build import build_goalset
 from optgesture.goals.goalset import GoalError, GoalSet
 from optgesture.goals.ordering import order_tuples, path_length
 from optgesture.goals.poses import (
@@ -8,7 +9,7 @@ from optgesture.goals.poses import (
     goal_rotations,
     place_samples,
 )
-from optgesture.goals.tuples import GROUPING_METHODS, build_goalset, group_tuples
+from optgesture.goals.tuples import GROUPING_METHODS, group_tuples
 
 __all__ = [
     "GROUPING_METHODS",

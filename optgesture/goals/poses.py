@@ -136,7 +136,14 @@ def goal_rotations(
         raise _error(f"approach_axis must be (3,) or ({count}, 3), got shape {a_in.shape}")
     a = np.broadcast_to(_unit_rows(a_in, "approach_axis"), (count, 3))
 
-    # Secondary tool axis, orthogonalized against the approach axis.
+    tool = _tool_frames(a_in, a, secondary_axis)
+    world = _world_frames(n, up_hint, fallback_hint)
+    return world @ np.swapaxes(tool, 1, 2)
+
+
+def _tool_frames(a_in: np.ndarray, a: np.ndarray, secondary_axis: ArrayLike3 | None) -> np.ndarray:
+    """(N, 3, 3) tool frames: columns approach, secondary (orthogonalized), their cross."""
+    count = a.shape[0]
     if secondary_axis is not None:
         s = np.broadcast_to(
             _unit_rows(np.asarray(secondary_axis, float), "secondary_axis"), a.shape
@@ -150,9 +157,13 @@ def goal_rotations(
     if np.any(s_norm < 1e-9):
         raise _error("secondary_axis is parallel to approach_axis; the roll is undefined")
     s = s / s_norm
-    tool = np.stack([a, s, np.cross(a, s)], axis=-1)  # columns: approach, secondary, third
+    return np.stack([a, s, np.cross(a, s)], axis=-1)  # columns: approach, secondary, third
 
-    # World images: approach -> -n, secondary -> hint projected off the normal.
+
+def _world_frames(
+    n: np.ndarray, up_hint: ArrayLike3, fallback_hint: ArrayLike3 | None
+) -> np.ndarray:
+    """(N, 3, 3) world images of the tool axes: approach -> -n, secondary -> hint off n."""
     up = _unit_rows(np.asarray(up_hint, dtype=float), "up_hint")
     if fallback_hint is None:
         fb = np.zeros(3)
@@ -173,8 +184,7 @@ def goal_rotations(
         logger.debug("%d normal(s) parallel to up_hint: used fallback hint", int(degenerate.sum()))
     h = h / h_norm[:, None]
     z = -n
-    world = np.stack([z, h, np.cross(z, h)], axis=-1)
-    return world @ np.swapaxes(tool, 1, 2)
+    return np.stack([z, h, np.cross(z, h)], axis=-1)
 
 
 def goal_rotation(
