@@ -172,19 +172,7 @@ def read_csv(path: str | Path) -> dict[str, Any]:
         raise TrajectoryFormatError(f"{src}: line {first}: {exc}") from None
     if len(rows) < 2:
         raise TrajectoryFormatError(f"{src}: no samples after the header")
-    table = np.empty((len(rows) - 1, len(rows[0])))
-    for i, row in enumerate(rows[1:]):
-        line = i + first + 1
-        if len(row) != len(rows[0]):
-            raise TrajectoryFormatError(
-                f"{src}: line {line}: {len(row)} columns, expected {len(rows[0])} (truncated?)"
-            )
-        try:
-            table[i] = [float(x) for x in row]
-        except ValueError:
-            raise TrajectoryFormatError(f"{src}: line {line}: a value is not a number") from None
-        if not all(math.isfinite(x) for x in table[i]):
-            raise TrajectoryFormatError(f"{src}: line {line}: non-finite value")
+    table = _table(rows, first, src)
     times = table[:, 0]
     if np.any(np.diff(times) <= 0):
         line = int(np.argmax(np.diff(times) <= 0)) + first + 2
@@ -198,3 +186,26 @@ def read_csv(path: str | Path) -> dict[str, Any]:
         "accelerations": table[:, 1 + 2 * nv :].copy(),
         "meta": meta,
     }
+
+
+def _table(rows: list[list[str]], first: int, src: str) -> np.ndarray:
+    """(T, 1 + 3 nv) the rows after the header as numbers, each checked (``first``: its line).
+
+    Raises:
+        TrajectoryFormatError: a row of the wrong length, a value not a number or not finite.
+
+    """
+    table = np.empty((len(rows) - 1, len(rows[0])))
+    for i, row in enumerate(rows[1:]):
+        line = i + first + 1
+        if len(row) != len(rows[0]):
+            raise TrajectoryFormatError(
+                f"{src}: line {line}: {len(row)} columns, expected {len(rows[0])} (truncated?)"
+            )
+        try:
+            table[i] = [float(x) for x in row]
+        except ValueError:
+            raise TrajectoryFormatError(f"{src}: line {line}: a value is not a number") from None
+        if not all(math.isfinite(x) for x in table[i]):
+            raise TrajectoryFormatError(f"{src}: line {line}: non-finite value")
+    return table

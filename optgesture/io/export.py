@@ -42,7 +42,7 @@ from optgesture.io.csv_table import read_csv, write_csv
 from optgesture.io.integrity import recheck
 from optgesture.io.ros import ROS_VERSIONS, goal_path, write_ros
 from optgesture.io.ros_read import read_ros
-from optgesture.io.samples import from_document, resample
+from optgesture.io.samples import Samples, from_document, resample
 
 logger = logging.getLogger(__name__)
 
@@ -67,7 +67,7 @@ __all__ = [
 ]
 
 
-def export(
+def export(  # 10 parameters: the CLI's export options by keyword; 70 lines, 46 its docstring
     doc: Mapping[str, Any],
     fmt: str,
     path: str | Path,
@@ -126,40 +126,27 @@ def export(
             ``override`` the option that lets it through.
 
     """
-    if fmt not in EXPORT_FORMATS:
-        raise UnknownNameError("export format", fmt, "valid formats are", EXPORT_FORMATS, verb="")
-    if isinstance(doc, Mapping) and doc.get("verified") is not True and not allow_unverified:
-        checks = (doc.get("verification") or {}).get("checks") or []
-        failed = [c.get("name", "?") for c in checks if not c.get("passed", False)]
-        why = f" (failed: {', '.join(failed)})" if failed else ""
-        raise VerificationError(
-            f"the trajectory did not pass its verification{why}: not exported "
-            f"(allow_unverified=True {OVERRIDES['allow_unverified']})",
-            failed,
-        )
+    _refuse_unverified(doc, fmt, allow_unverified)
     path = Path(path)
-    if ros not in ROS_VERSIONS:
-        raise ValueError(f"ros must be 1 or 2, got {ros!r}")
-    from_document(doc)  # a document that is not one is refused for that first
-    if fmt == "bml":
-        sync_points(doc)  # as is one BML cannot place
-    if not allow_unverified:
-        _recheck(doc, allow_urdf_mismatch)
+    _check_exportable(doc, fmt, ros, allow_unverified, allow_urdf_mismatch)
     if fmt == "bml":
         if rate is not None or joints is not None or controller is not None:
             logger.debug("bml export: rate, joints and controller do not apply")
         return write_bml(doc, path, trajectory=trajectory)
-    action = None
-    if controller is not None:
-        if joints is not None:
-            raise ValueError("give joints or controller, not both")
-        found = find_controller(doc, controller)
-        joints, action = list(found.joints), found.action
-    samples = from_document(doc, joints)
-    if rate is not None:
-        samples = resample(samples, rate)
+    samples, action = _samples(doc, rate, joints, controller)
     if fmt == "ros":
         return write_ros(samples, path, ros=ros, action=action)
+    return _write_csv(doc, samples, path, rate, trajectory)
+
+
+def _write_csv(
+    doc: Mapping[str, Any],
+    samples: Samples,
+    path: Path,
+    rate: float | None,
+    trajectory: str | Path | None,
+) -> Path:
+    """Write the CSV table, its header naming the robot, the rate and the source."""
     robot = doc.get("robot") or {}
     timing = doc.get("timing") or {}
     return write_csv(
@@ -171,6 +158,72 @@ def export(
         else (timing.get("rate") if isinstance(timing, Mapping) else None),
         source=trajectory,
     )
+
+
+def _samples(
+    doc: Mapping[str, Any],
+    rate: float | None,
+    joints: Sequence[str] | None,
+    controller: str | None,
+) -> tuple[Samples, str | None]:
+    """The samples to write (those joints, or that controller's, at that rate) and the action.
+
+    Raises:
+        ValueError: both ``joints`` and ``controller`` are given.
+
+    """
+    action = None
+    if controller is not None:
+        if joints is not None:
+            raise ValueError("give joints or controller, not both")
+        found = find_controller(doc, controller)
+        joints, action = list(found.joints), found.action
+    samples = from_document(doc, joints)
+    if rate is not None:
+        samples = resample(samples, rate)
+    return samples, action
+
+
+def _refuse_unverified(doc: Mapping[str, Any], fmt: str, allow_unverified: bool) -> None:
+    """Refuse an unknown format, and a trajectory that failed its verification unless allowed.
+
+    Raises:
+        UnknownNameError: ``fmt`` is not one of :data:`EXPORT_FORMATS`.
+        VerificationError: ``verified`` is not true and ``allow_unverified`` is False.
+
+    """
+    if fmt not in EXPORT_FORMATS:
+        raise UnknownNameError("export format", fmt, "valid formats are", EXPORT_FORMATS, verb="")
+    if isinstance(doc, Mapping) and doc.get("verified") is not True and not allow_unverified:
+        checks = (doc.get("verification") or {}).get("checks") or []
+        failed = [c.get("name", "?") for c in checks if not c.get("passed", False)]
+        why = f" (failed: {', '.join(failed)})" if failed else ""
+        raise VerificationError(
+            f"the trajectory did not pass its verification{why}: not exported "
+            f"(allow_unverified=True {OVERRIDES['allow_unverified']})",
+            failed,
+        )
+
+
+def _check_exportable(
+    doc: Mapping[str, Any],
+    fmt: str,
+    ros: int,
+    allow_unverified: bool,
+    allow_urdf_mismatch: bool,
+) -> None:
+    """Refuse what :func:`export` cannot write, before anything is written.
+
+    That is a bad ``ros``, a malformed document, or a verified trajectory that fails its
+    re-check (unless ``allow_unverified``).
+    """
+    if ros not in ROS_VERSIONS:
+        raise ValueError(f"ros must be 1 or 2, got {ros!r}")
+    from_document(doc)  # a document that is not one is refused for that first
+    if fmt == "bml":
+        sync_points(doc)  # as is one BML cannot place
+    if not allow_unverified:
+        _recheck(doc, allow_urdf_mismatch)
 
 
 def controller_path(path: str | Path, controller: str) -> Path:

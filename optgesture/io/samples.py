@@ -70,6 +70,25 @@ def from_document(doc: Mapping[str, Any], joints: Sequence[str] | None = None) -
         UnknownNameError: a name in ``joints`` is not a joint of the trajectory.
 
     """
+    names = _joint_names(doc)
+    nv = len(names)
+    continuous = doc.get("continuous", [False] * nv)
+    if not isinstance(continuous, Sequence) or len(continuous) != nv:
+        raise _fail(f"continuous must be a list of {nv} booleans")
+    robot = doc["robot"]
+    frame = robot.get("base_frame", "") if isinstance(robot, Mapping) else None
+    if not isinstance(frame, str):
+        raise _fail("robot must be an object whose base_frame is a string")
+    arrays = _arrays(doc, nv)
+    t = arrays["times"]
+    samples = Samples(
+        names, [bool(c) for c in continuous], t, *(arrays[k] for k in ARRAYS), base_frame=frame
+    )
+    return samples if joints is None else select(samples, joints)
+
+
+def _joint_names(doc: Mapping[str, Any]) -> list[str]:
+    """The document's joint names, once its format, version and keys are checked."""
     if not isinstance(doc, Mapping):
         raise _fail(f"expected a mapping, got {type(doc).__name__}")
     if doc.get("format") != FORMAT:
@@ -93,14 +112,11 @@ def from_document(doc: Mapping[str, Any], joints: Sequence[str] | None = None) -
     names = list(names)
     if len(set(names)) != len(names):
         raise _fail("joint_names has duplicates")
-    nv = len(names)
-    continuous = doc.get("continuous", [False] * nv)
-    if not isinstance(continuous, Sequence) or len(continuous) != nv:
-        raise _fail(f"continuous must be a list of {nv} booleans")
-    robot = doc["robot"]
-    frame = robot.get("base_frame", "") if isinstance(robot, Mapping) else None
-    if not isinstance(frame, str):
-        raise _fail("robot must be an object whose base_frame is a string")
+    return names
+
+
+def _arrays(doc: Mapping[str, Any], nv: int) -> dict[str, np.ndarray]:
+    """Copies of ``times`` (T,) and the sampled (T, nv) arrays, checked finite and in shape."""
     arrays: dict[str, np.ndarray] = {}
     for k in ("times", *ARRAYS):
         try:
@@ -117,10 +133,7 @@ def from_document(doc: Mapping[str, Any], joints: Sequence[str] | None = None) -
     for k in ARRAYS:
         if arrays[k].shape != (len(t), nv):
             raise _fail(f"{k} has shape {list(arrays[k].shape)}, expected [{len(t)}, {nv}]")
-    samples = Samples(
-        names, [bool(c) for c in continuous], t, *(arrays[k] for k in ARRAYS), base_frame=frame
-    )
-    return samples if joints is None else select(samples, joints)
+    return arrays
 
 
 def select(samples: Samples, joints: Sequence[str]) -> Samples:
