@@ -5,7 +5,8 @@ priorities (:mod:`~optgesture.tune.objective`).
 """
 
 from optgesture.tune.objective import TERMS, parse_priorities, score, terms_of
-from optgesture.tune.study import TuneResult, plot_study, search_space, tune
+from optgesture.tune.space import search_space
+from optgesture.tune.study import TuneResult, plot_study, tune
 
 __all__ = [
     "TERMS",

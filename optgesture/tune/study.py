@@ -14,109 +14,25 @@ storage tune in parallel.
 from __future__ import annotations
 
 import copy
-import functools
 import io
 import logging
-import math
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import yaml
-
 from optgesture.errors import MissingExtraError, OptGestureError, first_line
-from optgesture.spec import LoadedSpec, spec_from_dict
+from optgesture.io.atomic import write_atomic
+from optgesture.pipeline import solve
+from optgesture.spec import spec_from_dict
 from optgesture.spec.load import read_yaml, set_key
 from optgesture.tune.objective import DEFAULT_PRIORITIES, score, terms_of
+from optgesture.tune.space import Param, current, search_space, snippet
 
 log = logging.getLogger(__name__)
 
 INSTALL = 'pip install "optgesture[batch]"  (or: pip install optuna)'
-# name -> (dotted spec key, log scale)
-PARAMS = {
-    "orientation": ("optimization.weights.orientation", True),
-    "velocity": ("optimization.weights.velocity", True),
-    "acceleration": ("optimization.weights.acceleration", True),
-    "rest": ("optimization.weights.rest", True),
-    "legibility": ("legibility.weight", False),
-}
-# the position weight sets the scale of the cost: only the others' ratios to it matter
-
-
-@dataclass(frozen=True)
-class Param:
-    """One tuned weight: its spec key and range."""
-
-    name: str
-    key: str
-    low: float
-    high: float
-    log: bool
-
-
-def _current(loaded: LoadedSpec, key: str) -> float:
-    """The validated spec's value at a dotted key (defaults filled in)."""
-    return float(functools.reduce(getattr, key.split("."), loaded.spec))
-
-
-def search_space(loaded: LoadedSpec, overrides: list[str] | None = None) -> list[Param]:
-    """The tuned weights: each within a factor 10 of the spec's value (legibility 0..0.9).
-
-    Args:
-        loaded: the spec.
-        overrides: ``NAME=LOW:HIGH`` to set a range, ``NAME=off`` to leave a weight as is.
-
-    Raises:
-        OptGestureError: an unknown name or a malformed range (the valid names listed).
-
-    """
-    space: dict[str, Param] = {}
-    for name, (key, log_scale) in PARAMS.items():
-        if name == "legibility":
-            space[name] = Param(name, key, 0.0, 0.9, False)
-            continue
-        v = _current(loaded, key)
-        lo, hi = (v / 10, v * 10) if v > 0 else (1e-3, 10.0)
-        space[name] = Param(name, key, lo, hi, log_scale)
-    for item in overrides or []:
-        name, sep, rng = item.partition("=")
-        if not sep or name not in PARAMS:
-            raise OptGestureError(
-                f"--param '{item}': expected NAME=LOW:HIGH or NAME=off with NAME one of: "
-                f"{', '.join(PARAMS)}"
-            )
-        if rng == "off":
-            space.pop(name, None)
-            continue
-        lo_s, sep, hi_s = rng.partition(":")
-        try:
-            lo, hi = float(lo_s), float(hi_s)
-        except ValueError:
-            raise OptGestureError(f"--param '{item}': LOW:HIGH must be two numbers") from None
-        log_scale = PARAMS[name][1]
-        if not (sep and math.isfinite(lo) and math.isfinite(hi) and lo < hi) or (
-            log_scale and lo <= 0
-        ):
-            raise OptGestureError(
-                f"--param '{item}': need LOW < HIGH" + (" and LOW > 0" if log_scale else "")
-            )
-        if name == "legibility" and not (0 <= lo and hi < 1):
-            raise OptGestureError(f"--param '{item}': legibility lies in [0, 1)")
-        space[name] = Param(name, PARAMS[name][0], lo, hi, log_scale)
-    if not space:
-        raise OptGestureError("--param: every weight is off; nothing to tune")
-    return list(space.values())
-
-
-def snippet(params: dict[str, float], header: str) -> str:
-    """The best weights as a YAML snippet to paste into a spec."""
-    doc: dict = {}
-    for name, value in params.items():
-        set_key(doc, PARAMS[name][0], float(f"{value:.6g}"))
-    lines = [f"# {line}" for line in header.splitlines()]
-    return "\n".join(lines) + "\n" + yaml.safe_dump(doc, sort_keys=True)
 
 
 @dataclass(frozen=True)
@@ -166,7 +82,7 @@ def open_study(storage: str | None, name: str, seed: int) -> Any:
         ) from None
 
 
-def tune(
+def tune(  # 9 parameters: the CLI's tune arguments, passed by position
     spec: str | Path,
     trials: int,
     storage: str | None = None,
@@ -185,7 +101,7 @@ def tune(
         storage: an Optuna storage URL (``sqlite:///tune.db``), or None for memory.
         study_name: default: the spec's name.
         priorities: each term's priority (:func:`optgesture.tune.objective.parse_priorities`).
-        overrides: search-space overrides (:func:`search_space`).
+        overrides: search-space overrides (:func:`optgesture.tune.space.search_space`).
         seed: the sampler's seed.
         on_trial: called after each trial (progress).
         on_start: called once the spec, the ranges and the storage are checked, before the
@@ -207,32 +123,7 @@ def tune(
     study = open_study(storage, name, seed)
     finished = (optuna.trial.TrialState.COMPLETE, optuna.trial.TrialState.PRUNED)
     if not study.trials:
-        study.enqueue_trial({p.name: _current(base, p.key) for p in space})
-
-    def objective(trial: Any) -> float:
-        from optgesture.pipeline import solve
-
-        values = {p.name: trial.suggest_float(p.name, p.low, p.high, log=p.log) for p in space}
-        doc = copy.deepcopy(data)
-        for p in space:
-            set_key(doc, p.key, values[p.name])
-        try:
-            result = solve(spec_from_dict(doc, str(path), path.resolve().parent))
-        except OptGestureError as exc:
-            trial.set_user_attr("failed", str(exc).splitlines()[0])
-            raise optuna.TrialPruned() from None
-        if not result.verified or result.degradation:
-            why = "degraded" if result.degradation else result.report.summary().splitlines()[0]
-            trial.set_user_attr("failed", why)
-            raise optuna.TrialPruned()
-        terms = terms_of(result)
-        trial.set_user_attr("terms", terms)
-        ref = study.user_attrs.get("reference")
-        if ref is None:  # the first verified trial: normally the spec's own weights
-            study.set_user_attr("reference", terms)
-            ref = terms
-        return score(terms, ref, prios)
-
+        study.enqueue_trial({p.name: current(base, p.key) for p in space})
     done = sum(t.state in finished for t in study.trials)
     if on_start is not None:
         values = [t.value for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
@@ -241,7 +132,57 @@ def tune(
         callbacks = [optuna.study.MaxTrialsCallback(trials, states=finished)]
         if on_trial is not None:
             callbacks.append(lambda _s, t: on_trial(t))
+        objective = _Objective(data, path, space, study, prios, optuna)
         study.optimize(objective, n_trials=trials - done, callbacks=callbacks)
+    return _result(study, name, path, optuna)
+
+
+@dataclass(frozen=True, eq=False)
+class _Objective:
+    """One trial: the weights it draws set in the spec, solved, scored against the reference.
+
+    The first verified trial's terms are the reference (normally the spec's own weights).
+    """
+
+    data: dict[str, Any]  # the spec file's mapping
+    path: Path
+    space: list[Param]
+    study: Any
+    priorities: dict[str, float]
+    optuna: Any
+
+    def __call__(self, trial: Any) -> float:
+        """The trial's score; pruned when the spec fails, or verifies only degraded or not."""
+        path, space, study = self.path, self.space, self.study
+        values = {p.name: trial.suggest_float(p.name, p.low, p.high, log=p.log) for p in space}
+        doc = copy.deepcopy(self.data)
+        for p in space:
+            set_key(doc, p.key, values[p.name])
+        try:
+            result = solve(spec_from_dict(doc, str(path), path.resolve().parent))
+        except OptGestureError as exc:
+            trial.set_user_attr("failed", str(exc).splitlines()[0])
+            raise self.optuna.TrialPruned() from None
+        if not result.verified or result.degradation:
+            why = "degraded" if result.degradation else result.report.summary().splitlines()[0]
+            trial.set_user_attr("failed", why)
+            raise self.optuna.TrialPruned()
+        terms = terms_of(result)
+        trial.set_user_attr("terms", terms)
+        ref = study.user_attrs.get("reference")
+        if ref is None:  # the first verified trial: normally the spec's own weights
+            study.set_user_attr("reference", terms)
+            ref = terms
+        return score(terms, ref, self.priorities)
+
+
+def _result(study: Any, name: str, path: Path, optuna: Any) -> TuneResult:
+    """The study's best trial, its weights, terms and snippet.
+
+    Raises:
+        OptGestureError: no trial of the study verified.
+
+    """
     complete = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
     if not complete:
         raise OptGestureError(
@@ -273,8 +214,6 @@ def plot_study(study: Any, path: Path) -> Path:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-
-    from optgesture.io.atomic import write_atomic
 
     optuna = _optuna()
     with warnings.catch_warnings():  # "experimental" since optuna 2.2
