@@ -154,47 +154,9 @@ def expand_sweep(path: Path, data: dict[str, Any], limit: int | None = None) -> 
 
     """
     source = str(path)
-    block = data.get("sweep")
-    extra = sorted(set(data) - {"sweep"})
-    if extra:
-        raise SweepError(source, extra[0], "a sweep file holds only the 'sweep' block")
-    if not isinstance(block, dict):
-        raise SweepError(source, "sweep", "must be a mapping with base (or spec) and grid")
-    unknown = sorted(set(block) - set(SWEEP_KEYS))
-    if unknown:
-        raise SweepError(
-            source, f"sweep.{unknown[0]}", f"unknown key; valid keys are: {', '.join(SWEEP_KEYS)}"
-        )
-    if ("base" in block) == ("spec" in block):
-        raise SweepError(source, "sweep", "give exactly one of base (a spec file) or spec")
-    folder = path.resolve().parent
-    if "base" in block:
-        base_path = folder / str(block["base"])
-        if not base_path.is_file():
-            raise SweepError(source, "sweep.base", f"spec file not found: {base_path}")
-        base = read_yaml(base_path)
-        base_dir, base_source = base_path.parent, str(base_path)
-    else:
-        base = block["spec"]
-        if not isinstance(base, dict):
-            raise SweepError(source, "sweep.spec", "must be a mapping (a gesture spec)")
-        base_dir, base_source = folder, source
-    grid = block.get("grid")
-    if not isinstance(grid, dict) or not grid:
-        raise SweepError(source, "sweep.grid", "must map at least one spec key to its values")
-    axes = [_axis(source, str(k), v) for k, v in grid.items()]
-    keys = [str(k) for k in grid]
-    total = math.prod(len(a) for a in axes)
-    own = block.get("limit")
-    if own is not None and (not isinstance(own, int) or isinstance(own, bool) or own < 1):
-        raise SweepError(
-            source, "sweep.limit", f"must be a positive integer, got {short_repr(own)}"
-        )
-    for lim, where in ((own, "sweep.limit"), (limit, "--max-problems")):
-        if lim is not None and total > lim:
-            raise SweepError(
-                source, "sweep.grid", f"expands to {total} problems, more than {where} = {lim}"
-            )
+    block = _sweep_block(source, data)
+    base, base_dir, base_source = _base(source, block, path.resolve().parent)
+    keys, axes = _grid(source, block, limit)
     from optgesture.prepare import check_files  # the pipeline's stages: imported when needed
 
     prefix = str(block.get("name") or base.get("name") or Path(base_source).stem)
@@ -222,6 +184,60 @@ def expand_sweep(path: Path, data: dict[str, Any], limit: int | None = None) -> 
         check_files(job.loaded())  # validate now: SpecError names this problem and the key
         jobs.append(job)
     return jobs
+
+
+def _sweep_block(source: str, data: dict[str, Any]) -> dict[str, Any]:
+    """The file's ``sweep`` block, its keys checked."""
+    block = data.get("sweep")
+    extra = sorted(set(data) - {"sweep"})
+    if extra:
+        raise SweepError(source, extra[0], "a sweep file holds only the 'sweep' block")
+    if not isinstance(block, dict):
+        raise SweepError(source, "sweep", "must be a mapping with base (or spec) and grid")
+    unknown = sorted(set(block) - set(SWEEP_KEYS))
+    if unknown:
+        raise SweepError(
+            source, f"sweep.{unknown[0]}", f"unknown key; valid keys are: {', '.join(SWEEP_KEYS)}"
+        )
+    if ("base" in block) == ("spec" in block):
+        raise SweepError(source, "sweep", "give exactly one of base (a spec file) or spec")
+    return block
+
+
+def _base(source: str, block: dict[str, Any], folder: Path) -> tuple[dict[str, Any], Path, str]:
+    """The base spec (``base``: a file relative to ``folder``; or ``spec``), its folder, source."""
+    if "base" in block:
+        base_path = folder / str(block["base"])
+        if not base_path.is_file():
+            raise SweepError(source, "sweep.base", f"spec file not found: {base_path}")
+        return read_yaml(base_path), base_path.parent, str(base_path)
+    base = block["spec"]
+    if not isinstance(base, dict):
+        raise SweepError(source, "sweep.spec", "must be a mapping (a gesture spec)")
+    return base, folder, source
+
+
+def _grid(
+    source: str, block: dict[str, Any], limit: int | None
+) -> tuple[list[str], list[list[tuple[str, Any]]]]:
+    """The grid's spec keys and their axes (labelled values), within the problem limits."""
+    grid = block.get("grid")
+    if not isinstance(grid, dict) or not grid:
+        raise SweepError(source, "sweep.grid", "must map at least one spec key to its values")
+    axes = [_axis(source, str(k), v) for k, v in grid.items()]
+    keys = [str(k) for k in grid]
+    total = math.prod(len(a) for a in axes)
+    own = block.get("limit")
+    if own is not None and (not isinstance(own, int) or isinstance(own, bool) or own < 1):
+        raise SweepError(
+            source, "sweep.limit", f"must be a positive integer, got {short_repr(own)}"
+        )
+    for lim, where in ((own, "sweep.limit"), (limit, "--max-problems")):
+        if lim is not None and total > lim:
+            raise SweepError(
+                source, "sweep.grid", f"expands to {total} problems, more than {where} = {lim}"
+            )
+    return keys, axes
 
 
 def check_unique(jobs: list[Job]) -> None:
