@@ -71,6 +71,33 @@ def clean_mesh(mesh: trimesh.Trimesh, name: str = "<mesh>") -> trimesh.Trimesh:
     if len(mesh.faces) == 0:
         raise MeshError(f"{name}: empty mesh (no faces)")
     n_vertices, n_faces = len(mesh.vertices), len(mesh.faces)
+    _check_finite(mesh, name)
+    mesh.merge_vertices(merge_tex=True, merge_norm=True)
+    mesh.update_faces(mesh.nondegenerate_faces())
+    mesh.update_faces(mesh.unique_faces())
+    mesh.remove_unreferenced_vertices()
+    if len(mesh.faces) == 0:
+        raise MeshError(
+            f"{name}: degenerate mesh (all {n_faces} faces have zero area; "
+            "vertices coincide or are collinear)"
+        )
+    _check_shape(mesh, name, n_faces)
+    trimesh.repair.fix_normals(mesh, multibody=True)  # flips inside-out closed bodies only
+    logger.debug(
+        "%s: cleaned %d/%d -> %d/%d vertices/faces, watertight=%s",
+        name,
+        n_vertices,
+        n_faces,
+        len(mesh.vertices),
+        len(mesh.faces),
+        mesh.is_watertight,
+    )
+    return mesh
+
+
+def _check_finite(mesh: trimesh.Trimesh, name: str) -> None:
+    """Refuse a vertex that is not a finite number, and extents that overflow."""
+    n_vertices = len(mesh.vertices)
     bad = np.flatnonzero(~np.isfinite(mesh.vertices).all(axis=1))
     if len(bad):
         first = ", ".join(f"{c:g}" for c in mesh.vertices[bad[0]])
@@ -82,15 +109,10 @@ def clean_mesh(mesh: trimesh.Trimesh, name: str = "<mesh>") -> trimesh.Trimesh:
         extents = np.ptp(mesh.vertices, axis=0)
     if not np.isfinite(extents).all():
         raise MeshError(f"{name}: coordinates too large (the mesh's extents overflow)")
-    mesh.merge_vertices(merge_tex=True, merge_norm=True)
-    mesh.update_faces(mesh.nondegenerate_faces())
-    mesh.update_faces(mesh.unique_faces())
-    mesh.remove_unreferenced_vertices()
-    if len(mesh.faces) == 0:
-        raise MeshError(
-            f"{name}: degenerate mesh (all {n_faces} faces have zero area; "
-            "vertices coincide or are collinear)"
-        )
+
+
+def _check_shape(mesh: trimesh.Trimesh, name: str, n_faces: int) -> None:
+    """Refuse what cleaning left of a mesh of ``n_faces`` faces when it is no shape to trace."""
     extent = float(mesh.extents.max())
     if not extent > 0.0 or mesh.area <= _MIN_RELATIVE_AREA * extent**2:
         raise MeshError(f"{name}: degenerate mesh (zero surface area, extents {mesh.extents})")
@@ -103,17 +125,6 @@ def clean_mesh(mesh: trimesh.Trimesh, name: str = "<mesh>") -> trimesh.Trimesh:
         raise MeshError(
             f"{name}: degenerate mesh ({left}; a shape needs at least {MIN_VERTICES} vertices)"
         )
-    trimesh.repair.fix_normals(mesh, multibody=True)  # flips inside-out closed bodies only
-    logger.debug(
-        "%s: cleaned %d/%d -> %d/%d vertices/faces, watertight=%s",
-        name,
-        n_vertices,
-        n_faces,
-        len(mesh.vertices),
-        len(mesh.faces),
-        mesh.is_watertight,
-    )
-    return mesh
 
 
 def require_file(path: Path) -> None:

@@ -204,7 +204,7 @@ def _outline_half(
     return points, normals, basis[2].copy()
 
 
-def sample_mirrored(
+def sample_mirrored(  # 8 parameters: sampling.sample's six and the mirror plane
     mesh: trimesh.Trimesh,
     mode: SampleMode | str,
     n: int,
