@@ -63,7 +63,8 @@ TIE = 1e-9
 RELATIVE = 2e-3
 
 
-def refine_minimum(
+def refine_minimum(  # 9 parameters: the distance table's three arrays, the columns, the
+    # evaluators and the stopping rule's settings
     D: np.ndarray,
     exact: np.ndarray,
     lower: np.ndarray,

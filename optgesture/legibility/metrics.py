@@ -15,7 +15,7 @@ from optgesture.robot.model import Robot
 VISIBILITY_RATE = 50.0  # [Hz] samples of the stroke that are ray-tested
 
 
-def legibility_metrics(
+def legibility_metrics(  # 9 parameters: the trajectory and its stroke, the shape, its readers
     robot: Robot,
     audience: Audience,
     times: np.ndarray,

@@ -224,8 +224,17 @@ def reading_metrics(
         true_rank_primitives=_combined(audience, per, true, per[0].primitives).true_rank,
         alike_shapes=" ".join(sorted(frozenset.intersection(*(r.alike for r in per)))),
     )
+    out.update(_per_viewer(per, {k: v for k, (v, _) in figures.items()}, true))
+    return out
+
+
+def _per_viewer(
+    per: list[ViewerReading], figures: dict[str, list[float]], true: str
+) -> dict[str, float | int | str]:
+    """Each viewer's figures and identification, as ``<key>_viewer_<i>``."""
+    out: dict[str, float | int | str] = {}
     for i, r in enumerate(per):
-        for key, (values, _) in figures.items():
+        for key, values in figures.items():
             out[f"{key}_viewer_{i}"] = float(values[i])
         one = identify(r.distances, true, r.alike)
         out[f"identified_as_viewer_{i}"] = one.identified_as
