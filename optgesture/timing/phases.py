@@ -23,9 +23,10 @@ import numpy as np
 
 from optgesture.errors import RetimingError
 from optgesture.stopwatch import timed
+from optgesture.timing.joined import joined, sampled, worst_ratios
 from optgesture.timing.retime import retime
 from optgesture.timing.speech import Speech
-from optgesture.timing.timed import TimedPath, frozen, sample_times
+from optgesture.timing.timed import TimedPath, frozen
 
 SYNC_TOLERANCE = 0.02  # [s] the stroke starts this close to the keyword's onset
 MAX_RESCALES = 4  # re-timings of a piece whose samples on the shared grid pass a limit
@@ -60,23 +61,6 @@ class Schedule:
         return [{"word": w.text, "start": w.start + o, "end": w.end + o} for w in self.speech.words]
 
 
-class _Piecewise:
-    """Consecutive timed paths as one continuous trajectory (``traj(t, order)``)."""
-
-    def __init__(self, pieces: list[TimedPath], offsets: np.ndarray) -> None:
-        self.pieces, self.offsets = pieces, offsets
-
-    def __call__(self, t: np.ndarray, order: int = 0) -> np.ndarray:
-        t = np.atleast_1d(np.asarray(t, float))
-        which = np.clip(np.searchsorted(self.offsets, t, side="right") - 1, 0, len(self.pieces) - 1)
-        out = np.empty((len(t), self.pieces[0].positions.shape[1]))
-        for i, piece in enumerate(self.pieces):
-            mask = which == i
-            if mask.any():
-                out[mask] = piece.evaluate(t[mask] - self.offsets[i], order)
-        return out
-
-
 def reversals(X: np.ndarray, first: int, last: int) -> list[int]:
     """Stroke knots where the joint path turns back (consecutive steps at > 90 degrees).
 
@@ -100,7 +84,7 @@ def _shares(paths, stroke_ids, v, a, rate, memo) -> dict[int, float]:
 
 
 @timed("retime")
-def with_phases(
+def with_phases(  # 9 parameters: the knots, the stroke's bounds, the limits, the timing keys
     knots: np.ndarray,
     first: int,
     last: int,
@@ -178,7 +162,7 @@ def stopping(
     return dataclasses.replace(timed_path, knot_times=frozen(timed_path.knot_times[1:-1]))
 
 
-def _with_phases(
+def _with_phases(  # 9 parameters: with_phases', the stroke's cuts for its stops
     knots: np.ndarray,
     first: int,
     last: int,
@@ -213,38 +197,13 @@ def _with_phases(
             )
             for i, q in enumerate(paths)
         ]
-        offsets = np.cumsum([0.0] + [p.duration for p in pieces[:-1]])
-        total = float(offsets[-1] + pieces[-1].duration)
-        traj = _Piecewise(pieces, offsets)
-        times = sample_times(total, rate)
-        vel, acc = traj(times, 1), traj(times, 2)
-        # the shared grid samples each piece at other times than its own (dense-checked) one
-        which = np.clip(np.searchsorted(offsets, times, side="right") - 1, 0, n - 1)
-        ratio = np.maximum(np.abs(vel) / v, np.sqrt(np.abs(acc) / a)).max(axis=1)
-        worst = np.array([ratio[which == i].max(initial=0.0) for i in range(n)])
+        run = sampled(pieces, rate)
+        worst = worst_ratios(run, v, a)
         if np.all(worst <= 1.0 + 1e-9):
             break
         scale = np.where(worst > 1.0 + 1e-9, scale / (worst * (1.0 + 1e-6)), scale)
-    strokes = [pieces[i] for i in stroke_ids]
-    knot_times = [pieces[0].knot_times] + [
-        p.knot_times[1:] + offsets[i] for i, p in enumerate(pieces) if i > 0
-    ]
-    requested = None if duration is None else float(duration)
-    out = TimedPath(
-        times=frozen(times),
-        positions=frozen(traj(times, 0)),
-        velocities=frozen(vel),
-        accelerations=frozen(acc),
-        knot_times=frozen(np.concatenate(knot_times)),
-        duration=total,
-        minimal_duration=float(sum(p.minimal_duration for p in strokes)),
-        requested_duration=requested,
-        duration_feasible=all(p.duration_feasible for p in strokes),
-        limit_scale=max(p.limit_scale for p in pieces) * float(scale.min()),
-        trajectory=traj,
-    )
-    stroke_end = float(offsets[-1])
-    return out, (float(offsets[1]), stroke_end)
+    stroke = (float(run.offsets[1]), float(run.offsets[-1]))
+    return joined(run, stroke_ids, duration, scale), stroke
 
 
 def schedule(
