@@ -77,7 +77,7 @@ class DaskBackend(Backend):
         from distributed import as_completed
 
         queue = list(jobs)[::-1]
-        flight: dict[str, tuple[Job, Any]] = {}
+        flight: dict[Any, tuple[Job, Any]] = {}  # by the futures' keys
         pending = as_completed()
 
         def submit() -> None:

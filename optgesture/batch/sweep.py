@@ -157,7 +157,9 @@ def expand_sweep(path: Path, data: dict[str, Any], limit: int | None = None) -> 
     block = _sweep_block(source, data)
     base, base_dir, base_source = _base(source, block, path.resolve().parent)
     keys, axes = _grid(source, block, limit)
-    from optgesture.prepare import check_files  # the pipeline's stages: imported when needed
+    from optgesture.pipeline.objects import (
+        check_files,  # the pipeline's stages: imported when needed
+    )
 
     prefix = str(block.get("name") or base.get("name") or Path(base_source).stem)
     if "{" in str(block.get("name") or ""):

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 if TYPE_CHECKING:
-    from optgesture.pipeline import Result
+    from optgesture.pipeline.result import Result
 
 #: The solver's figures that vary from run to run: in the ``run`` block, not ``solver``.
 RUN_KEYS = (

@@ -72,7 +72,8 @@ def _parse(doc: Any) -> dict[str, Any]:
     frame = header.get("frame_id", "") if isinstance(header, dict) else None
     if not isinstance(frame, str):
         raise ValueError("header.frame_id must be a string")
-    nv, times, arrays = len(names), [], {"positions": [], "velocities": [], "accelerations": []}
+    nv, times = len(names), []
+    arrays: dict[str, list[list[float]]] = {"positions": [], "velocities": [], "accelerations": []}
     for i, p in enumerate(points):
         if not isinstance(p, dict):
             raise ValueError(f"points[{i}] must be a mapping")

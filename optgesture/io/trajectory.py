@@ -77,7 +77,7 @@ from optgesture.io.migrate import migrate
 from optgesture.io.provenance import FILE_KEY, robot_block
 
 if TYPE_CHECKING:
-    from optgesture.pipeline import Result
+    from optgesture.pipeline.result import Result
 
 FORMAT = "optgesture.trajectory"
 VERSION = 2
@@ -97,7 +97,7 @@ def to_dict(result: Result, path: str | Path | None = None) -> dict[str, Any]:
     from optgesture import __version__
 
     r, tm = result.robot, result.timed
-    st = result.path.stats
+    st = result.path.stats.to_dict()
     doc = {
         "format": FORMAT,
         "version": VERSION,

@@ -24,11 +24,12 @@ import numpy as np
 import trimesh
 
 from optgesture.errors import OptGestureError, SpecError
+from optgesture.front.catalog.catalog import load_catalog
 from optgesture.shapes import MESH_FORMATS, PRIMITIVES, load_mesh, make_primitive, normalize
 from optgesture.spec import LoadedSpec
 
 if TYPE_CHECKING:
-    from optgesture.prepare import PlacedObject
+    from optgesture.shapes.placed import PlacedObject
 
 __all__ = ["Candidate", "Candidates", "shape_candidates"]
 
@@ -73,8 +74,6 @@ class Candidates:
 
 
 def _catalog_shapes() -> list[Candidate]:
-    from optgesture.catalog import load_catalog
-
     out = []
     for e in load_catalog().entries:
         form = e.spec.form

@@ -1,6 +1,6 @@
 """Strokes that fit the speech: over its budget, the stroke is made faster, then smaller.
 
-When a solve fails only on its stroke budget (:func:`optgesture.degrade.classify` says
+When a solve fails only on its stroke budget (:func:`optgesture.pipeline.degrade.classify` says
 ``budget``), :func:`next_fit` gives the next re-solve before degradation may drop points:
 
 - **faster**: raise ``timing.comfort`` (both fractions) towards ``timing.fit.max_comfort``
@@ -15,7 +15,7 @@ When a solve fails only on its stroke budget (:func:`optgesture.degrade.classify
 Which bound holds is read from the stroke's peaks: the larger share of its comfort limit.
 Each step is re-measured: a lever is applied again while its prediction fell short and it has
 room left, up to ``timing.fit.attempts`` re-solves in all. Then the degradation policy
-(:mod:`optgesture.degrade`) takes over. Every step is recorded as a
+(:mod:`optgesture.pipeline.degrade`) takes over. Every step is recorded as a
 :class:`~optgesture.timing.fit_step.FitStep`; the levers are in :mod:`optgesture.timing.levers`.
 
 The stroke's joint path does not always scale with the object: a traced contour's hands turn

@@ -74,7 +74,9 @@ def steps_from(doc: dict[str, Any], source: str) -> tuple[FitStep, ...]:
         for rec in block["steps"]:
             if set(rec) != names:
                 raise TypeError(rec)
-            vals = {k: tuple(v) if isinstance(v, list) else v for k, v in rec.items()}
+            vals: dict[str, Any] = {
+                k: tuple(v) if isinstance(v, list) else v for k, v in rec.items()
+            }
             out.append(FitStep(**vals))
         return tuple(out)
     except (TypeError, KeyError):

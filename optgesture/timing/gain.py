@@ -147,7 +147,7 @@ def hands_smoothness(
     return score
 
 
-def varying_gain(
+def varying_gain(  # 8 parameters: clock.clocked's five, the limits and the smoothness guard
     spline: Any,
     grid: np.ndarray,
     rate: np.ndarray,

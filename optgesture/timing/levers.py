@@ -10,7 +10,7 @@ import dataclasses
 import logging
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, cast
 
 from optgesture.spec import LoadedSpec
 from optgesture.spec.schema import ComfortSpec
@@ -75,7 +75,7 @@ def faster(
 ) -> tuple[LoadedSpec, FitStep] | None:
     """The ``faster`` step: both comfort fractions x the factor, capped at ``ceiling``; or None."""
     k, law = over.factor, over.law
-    new = tuple(round(max(c, min(ceiling, c * k)), 4) for c in comfort)
+    new = cast(tuple[float, float], tuple(round(max(c, min(ceiling, c * k)), 4) for c in comfort))
     if not any(n > c * (1 + MIN_CHANGE) for n, c in zip(new, comfort, strict=True)):
         return None
     capped = f" capped at {ceiling:g}" if any(c * k > ceiling for c in comfort) else ""

@@ -83,7 +83,8 @@ def time_optimal(  # 8 parameters: retime's, checked, the knots' parameters foun
     ramp, tau, vunit, aunit = _units(q, vmax, amax)
     n_distinct = int(np.count_nonzero(np.diff(params) > 0.0)) + 1
     path = build_path(q, params, _n_grid(n_distinct), ramp, interpolation)
-    key = (q.tobytes(), params.tobytes(), interpolation, vunit.tobytes(), aunit.tobytes())
+    key: tuple[Any, ...] = (q.tobytes(), params.tobytes(), interpolation)
+    key += (vunit.tobytes(), aunit.tobytes())
     scale, uniform_ends = 1.0, False
     for attempt in range(MAX_ATTEMPTS):
         try:

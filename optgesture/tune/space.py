@@ -10,6 +10,7 @@ from __future__ import annotations
 import functools
 import math
 from dataclasses import dataclass
+from typing import Any
 
 import yaml
 
@@ -41,7 +42,8 @@ class Param:
 
 def current(loaded: LoadedSpec, key: str) -> float:
     """The validated spec's value at a dotted key (defaults filled in)."""
-    return float(functools.reduce(getattr, key.split("."), loaded.spec))
+    value: Any = functools.reduce(getattr, key.split("."), loaded.spec)
+    return float(value)
 
 
 def search_space(loaded: LoadedSpec, overrides: list[str] | None = None) -> list[Param]:
