@@ -44,7 +44,7 @@ _EXPORTS = {
     "UnreachableTargetsError": "optgesture.errors",
     "VerificationError": "optgesture.errors",
     "read_trajectory": "optgesture.io.trajectory",
-    "write_trajectory": "optgesture.io.trajectory",
+    "write_trajectory": "optgesture.pipeline.document",
     "Result": "optgesture.pipeline",
     "solve": "optgesture.pipeline",
     "Robot": "optgesture.robot.model",
@@ -115,8 +115,9 @@ if TYPE_CHECKING:
     from optgesture.front.catalog.catalog import load_catalog
     from optgesture.front.salience.context import Context
     from optgesture.front.say import choose, gesture_spec
-    from optgesture.io.trajectory import read_trajectory, write_trajectory
+    from optgesture.io.trajectory import read_trajectory
     from optgesture.pipeline import Result, solve
+    from optgesture.pipeline.document import write_trajectory
     from optgesture.robot.model import Robot, load_robot
     from optgesture.spec import (
         GestureSpec,

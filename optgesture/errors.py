@@ -8,10 +8,19 @@ the valid choices.
 from __future__ import annotations
 
 from collections.abc import Iterable
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
-if TYPE_CHECKING:  # the statistics' type only: errors import nothing of the library
-    from optgesture.nlp.stats import SolveStats
+
+class SolverStatistics(Protocol):
+    """What a failed solve's statistics tell (:class:`optgesture.nlp.stats.SolveStats` does)."""
+
+    @property
+    def total_iterations(self) -> int:
+        """Every attempt's Ipopt iterations."""
+
+    @property
+    def total_solve_time(self) -> float:
+        """Every attempt's Ipopt time [s]."""
 
 
 def _choices(valid: Iterable[str], limit: int = 12) -> str:
@@ -156,11 +165,12 @@ class SolveError(OptGestureError):
     """The trajectory optimization did not converge. Keeps the solver statistics.
 
     Attributes:
-        stats: the failed solve's statistics, or None (it did not start).
+        stats: the failed solve's statistics (an :class:`optgesture.nlp.stats.SolveStats`),
+            or None (it did not start).
 
     """
 
-    def __init__(self, message: str, stats: SolveStats | None) -> None:
+    def __init__(self, message: str, stats: SolverStatistics | None) -> None:
         self.stats = stats
         super().__init__(message)
 

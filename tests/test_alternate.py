@@ -150,7 +150,7 @@ def test_the_traced_torus_verifies_its_hole_drawn_one_hand_after_the_other(torus
 
 
 def test_the_file_says_which_targets_are_drawn(torus):
-    from optgesture.io.trajectory import to_dict
+    from optgesture.pipeline.document import to_dict
 
     doc = to_dict(torus)
     flags = np.array([[t["drawing"] for t in ee["targets"]] for ee in doc["end_effectors"]]).T

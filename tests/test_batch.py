@@ -12,6 +12,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from optgesture import atomic
 from optgesture.batch import DaskBackend, InProcess, LocalPool, collect, make_job, read_index
 from optgesture.batch.outputs import ROW_FILE
 from optgesture.batch.runner import check_writable, run_batch
@@ -23,7 +24,6 @@ from optgesture.errors import (
     OutputWriteError,
     SchedulerError,
 )
-from optgesture.io import atomic
 from optgesture.io.lock import FolderLock
 from optgesture.io.trajectory import read_trajectory
 from optgesture.pipeline import solve

@@ -181,7 +181,7 @@ def tmpfs(tmp_path):
 def test_a_batch_on_a_real_full_disk_stops_in_one_line_and_resumes(
     tmp_path, tmpfs, ball, monkeypatch
 ):
-    from optgesture.io.trajectory import to_dict_text
+    from optgesture.pipeline.document import to_dict_text
 
     size = len(to_dict_text(ball).encode())
     disk = tmpfs(f"{int(1.6 * size) // 1024}k")  # room for one problem's files, not two

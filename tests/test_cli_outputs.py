@@ -292,7 +292,7 @@ def test_solve_moves_an_earlier_verified_trajectory_aside_and_back(result, tmp_p
 def test_solve_that_cannot_write_keeps_the_earlier_files(result, tmp_path, monkeypatch):
     import errno
 
-    from optgesture.io import atomic
+    from optgesture import atomic
 
     out = tmp_path / "out"
     assert _solve_as(monkeypatch, result, out).exit_code == 0

@@ -8,8 +8,8 @@ import yaml
 
 import optgesture
 from optgesture.errors import UnreachableTargetsError
-from optgesture.io.trajectory import to_dict
 from optgesture.pipeline.degrade import Body, classify, next_step
+from optgesture.pipeline.document import to_dict
 from optgesture.robot.config import ROBOTS_DIR
 from optgesture.spec import spec_from_dict
 

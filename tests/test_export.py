@@ -24,7 +24,8 @@ from optgesture.io.export import (
     read_ros,
 )
 from optgesture.io.samples import Samples, resample, resample_times
-from optgesture.io.trajectory import read_trajectory, to_dict
+from optgesture.io.trajectory import read_trajectory
+from optgesture.pipeline.document import to_dict
 from tests.utils import PROBLEMS, is_one_line
 
 ARRAYS = ("positions", "velocities", "accelerations")

@@ -8,7 +8,8 @@ import pytest
 import optgesture
 from optgesture.cli.summary import print_result
 from optgesture.front.say import choose, gesture_spec
-from optgesture.io.trajectory import read_trajectory, to_dict, write_trajectory
+from optgesture.io.trajectory import read_trajectory
+from optgesture.pipeline.document import to_dict, write_trajectory
 from optgesture.robot.model import load_robot
 from optgesture.spec import spec_from_dict
 from optgesture.timing.fit import EFFECTIVE, MARGIN, measured, next_fit, summary

@@ -11,7 +11,8 @@ from optgesture.cli import app
 from optgesture.errors import IntegrityError
 from optgesture.io.export import EXPORT_FORMATS, export
 from optgesture.io.integrity import content_hash
-from optgesture.io.trajectory import read_trajectory, to_dict
+from optgesture.io.trajectory import read_trajectory
+from optgesture.pipeline.document import to_dict
 from tests.utils import DATA, is_one_line
 
 FAST_BALL = DATA / "pr2_ball_fast.yaml"  # the quickstart problem, 8 goals at 100 Hz

@@ -11,10 +11,11 @@ import numpy as np
 import pytest
 
 import optgesture
+from optgesture import atomic
+from optgesture.atomic import write_atomic
 from optgesture.errors import TrajectoryFormatError
-from optgesture.io import atomic
-from optgesture.io.atomic import write_atomic
-from optgesture.io.trajectory import FORMAT, VERSION, read_trajectory, to_dict, write_trajectory
+from optgesture.io.trajectory import FORMAT, VERSION, read_trajectory
+from optgesture.pipeline.document import to_dict, write_trajectory
 from optgesture.spec import spec_from_dict
 from tests.utils import PROBLEMS, is_one_line
 

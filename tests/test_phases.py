@@ -9,7 +9,7 @@ import yaml
 import optgesture
 from optgesture.io.bml import write_bml
 from optgesture.io.bml_read import read_bml
-from optgesture.io.trajectory import to_dict
+from optgesture.pipeline.document import to_dict
 from optgesture.spec import spec_from_dict
 from optgesture.timing.phases import SYNC_TOLERANCE, with_phases
 

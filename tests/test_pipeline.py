@@ -6,7 +6,7 @@ import yaml
 
 import optgesture
 from optgesture import pipeline
-from optgesture.io.trajectory import to_dict
+from optgesture.pipeline.document import to_dict
 from optgesture.spec import load_spec
 
 from .utils import PROBLEMS

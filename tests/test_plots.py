@@ -10,8 +10,9 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 import optgesture
-from optgesture.io import atomic
-from optgesture.io.trajectory import read_trajectory, write_trajectory
+from optgesture import atomic
+from optgesture.io.trajectory import read_trajectory
+from optgesture.pipeline.document import write_trajectory
 from optgesture.spec import spec_from_dict
 from optgesture.timing import smoothness
 from optgesture.viz import plots, speed

@@ -5,7 +5,7 @@ import pytest
 
 import optgesture
 from optgesture.collision import check_trajectory
-from optgesture.io.trajectory import to_dict
+from optgesture.pipeline.document import to_dict
 from optgesture.spec import spec_from_dict
 
 from .utils import baseline_problem

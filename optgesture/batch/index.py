@@ -23,7 +23,7 @@ import numbers
 from pathlib import Path
 from typing import Any
 
-from optgesture.io.atomic import write_atomic
+from optgesture.atomic import write_atomic
 from optgesture.stopwatch import STAGES
 
 FIRST = (

@@ -10,9 +10,9 @@ import json
 import os
 from pathlib import Path
 
+from optgesture.atomic import write_atomic
 from optgesture.batch.warm import KNOTS_FILE
 from optgesture.batch.worker import UNVERIFIED_FILE, VERIFIED_FILE, Outcome
-from optgesture.io.atomic import write_atomic
 
 ROW_FILE = "row.json"
 WRITE_FAILED = "write_failed"

@@ -34,6 +34,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from optgesture.atomic import write_atomic
 from optgesture.batch.backend import Backend, Task
 from optgesture.batch.index import write_index
 from optgesture.batch.outputs import (
@@ -48,7 +49,6 @@ from optgesture.batch.sweep import Job
 from optgesture.batch.warm import KNOTS_FILE, MODES, anchors, depend, parse_knots, read_knots
 from optgesture.batch.worker import Outcome, run_job
 from optgesture.errors import OptGestureError, OutputWriteError
-from optgesture.io.atomic import write_atomic
 from optgesture.io.lock import FolderLock
 
 log = logging.getLogger(__name__)

@@ -82,8 +82,8 @@ def result_row(result: Any) -> dict[str, Any]:
 
 def run_job(job: Job) -> Outcome:
     """Solve one job (in a worker). Never raises."""
-    from optgesture.io.trajectory import to_dict_text
     from optgesture.pipeline import solve
+    from optgesture.pipeline.document import to_dict_text
 
     t0 = time.perf_counter()
     row: dict[str, Any] = {"name": job.name, "digest": job.digest, "source": job.source}

@@ -9,10 +9,10 @@ from typing import Annotated
 import typer
 from rich.markup import escape
 
+from optgesture.atomic import write_atomic
 from optgesture.cli import common
 from optgesture.cli.common import app, bad_input, warn_all
 from optgesture.errors import TrajectoryFormatError
-from optgesture.io.atomic import write_atomic
 
 
 @app.command()

@@ -11,6 +11,7 @@ from rich.markup import escape
 from rich.table import Table
 
 from optgesture.assignments import parse_assignments
+from optgesture.atomic import write_atomic
 from optgesture.cli import common
 from optgesture.cli.common import EXIT_FAILED, Verbose, app, bad_input, output_dir, setup_logging
 from optgesture.cli.summary import print_result
@@ -20,7 +21,6 @@ from optgesture.errors import (
     RetimingError,
     SolveError,
 )
-from optgesture.io.atomic import write_atomic
 
 if TYPE_CHECKING:
     from optgesture.front.salience.context import Context, Setting, Strategy
@@ -117,8 +117,8 @@ def _gesture(decision: Decision, rob: Robot, context: Context, folder: Path) -> 
     """Print the choices, solve the gesture, write it and choices.json (exit 1: unverified)."""
     # here for start-up time: the solve's modules load CasADi and Pinocchio
     from optgesture.front.say import gesture_spec
-    from optgesture.io.trajectory import fit_block, write_trajectory
     from optgesture.pipeline import solve as solve_spec
+    from optgesture.pipeline.document import fit_block, write_trajectory
     from optgesture.spec import spec_from_dict
 
     report = decision.report()

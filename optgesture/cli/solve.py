@@ -37,6 +37,7 @@ def solve(
     # here, not at the top, for start-up time: the solve's modules load CasADi and Pinocchio
     from optgesture.io.result_files import trajectory_name, write_result
     from optgesture.pipeline import solve as solve_spec
+    from optgesture.pipeline.document import to_dict_text
     from optgesture.spec import load_spec
 
     setup_logging(verbose)
@@ -52,7 +53,9 @@ def solve(
     print_result(result)
     target = folder / trajectory_name(result.verified)
     try:
-        target, notes = write_result(result, folder)
+        target, notes = write_result(
+            lambda path: to_dict_text(result, path), result.verified, folder
+        )
     except OSError as exc:
         raise bad_input(f"{target}: cannot write ({exc.strerror})") from None
     for note in notes:

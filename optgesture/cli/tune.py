@@ -10,10 +10,10 @@ from rich.markup import escape
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 from rich.table import Table
 
+from optgesture.atomic import write_atomic
 from optgesture.cli import common
 from optgesture.cli.common import Verbose, app, bad_input, setup_logging
 from optgesture.errors import OptGestureError
-from optgesture.io.atomic import write_atomic
 
 if TYPE_CHECKING:
     from collections.abc import Callable

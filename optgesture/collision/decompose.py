@@ -26,8 +26,8 @@ from pathlib import Path
 import coal
 import numpy as np
 
+from optgesture.atomic import write_atomic
 from optgesture.cache import private_cache_dir
-from optgesture.io.atomic import write_atomic
 
 log = logging.getLogger(__name__)
 

@@ -24,9 +24,9 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from optgesture.atomic import write_atomic
 from optgesture.cache import private_cache_dir
 from optgesture.collision.distance import PairDistances
-from optgesture.io.atomic import write_atomic
 
 if TYPE_CHECKING:
     from optgesture.robot.model import Robot

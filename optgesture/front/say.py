@@ -17,6 +17,7 @@ from typing import Any
 
 import trimesh
 
+from optgesture.atomic import write_atomic
 from optgesture.front.catalog.catalog import Catalog, load_catalog
 from optgesture.front.catalog.entry import Entry
 from optgesture.front.language.nouns import NounPhrase
@@ -24,7 +25,6 @@ from optgesture.front.language.resolve import Resolution, resolve
 from optgesture.front.salience.context import Context
 from optgesture.front.salience.factors import budget, traced_size
 from optgesture.front.salience.rank import Choice, rank
-from optgesture.io.atomic import write_atomic
 from optgesture.robot.model import Robot, load_robot
 
 log = logging.getLogger(__name__)

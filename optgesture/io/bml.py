@@ -51,8 +51,8 @@ from typing import Any
 
 import numpy as np
 
+from optgesture.atomic import write_atomic
 from optgesture.errors import TrajectoryFormatError
-from optgesture.io.atomic import write_atomic
 from optgesture.io.bml_speech import KEYWORD_SYNC, SPEECH_ID, speech_element, spoken
 from optgesture.io.samples import SOURCE, from_document
 

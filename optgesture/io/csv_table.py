@@ -36,8 +36,8 @@ from typing import Any
 
 import numpy as np
 
+from optgesture.atomic import write_atomic
 from optgesture.errors import TrajectoryFormatError
-from optgesture.io.atomic import write_atomic
 from optgesture.io.files import read_text
 from optgesture.io.samples import Samples
 

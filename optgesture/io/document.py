@@ -1,19 +1,16 @@
-"""The blocks of a result's trajectory document, and the cleaning that makes it JSON-ready.
+"""The cleaning that makes a trajectory document JSON-ready, and its solver and run blocks.
 
-The format is described in :mod:`optgesture.io.trajectory`, whose ``to_dict`` puts these
-blocks together: the hands and their targets, the solver's figures (deterministic ones in
-``solver``, the run's in ``run``), the schedule of the timing block, and the audience.
+The format is described in :mod:`optgesture.io.trajectory`; the document is made from a
+result by :func:`optgesture.pipeline.document.to_dict`. The solver's figures are split in two:
+the deterministic ones in ``solver``, the run's (times, whether a solver was built) in ``run``.
 """
 
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
-
-if TYPE_CHECKING:
-    from optgesture.pipeline.result import Result
 
 #: The solver's figures that vary from run to run: in the ``run`` block, not ``solver``.
 RUN_KEYS = (
@@ -46,39 +43,6 @@ def clean(x: Any) -> Any:
     return x
 
 
-def effectors_block(result: Result) -> list[dict[str, Any]]:
-    """Per hand: its frame, approach axis, arm joints, ROS controller and targets."""
-    r, g = result.robot, result.goals
-    times = result.target_times
-    drawing = result.samples.drawn(g.indices)
-    effectors = []
-    for e, ee in enumerate(r.config.end_effectors):
-        targets = [
-            {
-                "tuple": m,
-                "sample": int(g.indices[m, e]),
-                "position": g.positions[m, e],
-                "normal": g.normals[m, e],
-                "rotation": g.rotations[m, e],
-                "time": float(times[m]),
-                "drawing": bool(drawing[m, e]),
-            }
-            for m in range(g.n_tuples)
-        ]
-        effectors.append(
-            {
-                "name": ee.name,
-                "frame": ee.tool_frame,
-                "approach_axis": ee.approach_axis,
-                "joints": list(ee.joints),
-                "controller": ee.controller or ee.name,
-                "action": ee.action or f"/{ee.controller or ee.name}/follow_joint_trajectory",
-                "targets": targets,
-            }
-        )
-    return effectors
-
-
 def solver_block(stats: dict[str, Any]) -> dict[str, Any]:
     """The solver's statistics without the figures that vary from run to run."""
     return {
@@ -93,37 +57,3 @@ def solver_block(stats: dict[str, Any]) -> dict[str, Any]:
 def run_block(stats: dict[str, Any]) -> dict[str, Any]:
     """The solver's figures that vary from run to run (wall-clock times, solver reuse)."""
     return {k: stats[k] for k in RUN_KEYS if k in stats}
-
-
-def schedule_block(result: Result) -> dict[str, Any]:
-    """Phases, sync points and speech of the timing block (empty without a schedule)."""
-    plan = getattr(result, "schedule", None)
-    if plan is None:
-        return {}
-    out: dict[str, Any] = {
-        "phases": dict(plan.phases),
-        "stroke": list(plan.stroke),
-        "sync_points": dict(plan.sync_points),
-        "stroke_budget": plan.budget,
-    }
-    if plan.speech is not None:
-        out["speech"] = {
-            "start": plan.speech_start,
-            "keyword": plan.speech.words[plan.speech.keyword].text,
-            "keyword_index": plan.speech.keyword,
-            "estimated": plan.speech.estimated,
-            "words": plan.words(),
-        }
-    return out
-
-
-def audience_block(result: Result) -> dict[str, Any]:
-    """The viewers (eye positions in the base frame [m], weights) and how they combine."""
-    aud = getattr(result, "audience", None)
-    if aud is None:
-        return {}
-    return {
-        "combine": aud.combine,
-        "viewers": [{"position": v.eye, "weight": v.weight} for v in aud.viewers],
-        "view_direction": aud.direction,
-    }

@@ -22,13 +22,10 @@ from __future__ import annotations
 import contextlib
 import logging
 import os
+from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING
 
-from optgesture.io.trajectory import write_trajectory
-
-if TYPE_CHECKING:
-    from optgesture.pipeline.result import Result
+from optgesture.atomic import write_atomic
 
 log = logging.getLogger(__name__)
 
@@ -44,11 +41,15 @@ def trajectory_name(verified: bool) -> str:
     return VERIFIED_FILE if verified else UNVERIFIED_FILE
 
 
-def write_result(result: Result, folder: Path) -> tuple[Path, list[str]]:
+def write_result(
+    text: Callable[[Path], str], verified: bool, folder: Path
+) -> tuple[Path, list[str]]:
     """Write a result's trajectory into a folder and settle an earlier result's files.
 
     Args:
-        result: a solved result.
+        text: the trajectory file's text, given the path it is written to
+            (:func:`optgesture.pipeline.document.to_dict_text`).
+        verified: whether the result passed its verification.
         folder: the output folder (it exists).
 
     Returns:
@@ -60,9 +61,10 @@ def write_result(result: Result, folder: Path) -> tuple[Path, list[str]]:
             earlier file cannot be moved or removed (the new trajectory is written).
 
     """
-    target = write_trajectory(result, folder / trajectory_name(result.verified))
+    target = folder / trajectory_name(verified)
+    write_atomic(target, text(target))
     notes = []
-    if result.verified:
+    if verified:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(folder / UNVERIFIED_FILE)
             notes.append(f"removed the earlier {UNVERIFIED_FILE}")

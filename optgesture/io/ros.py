@@ -39,7 +39,7 @@ from typing import Any
 
 import yaml
 
-from optgesture.io.atomic import write_atomic
+from optgesture.atomic import write_atomic
 from optgesture.io.samples import Samples
 
 logger = logging.getLogger(__name__)

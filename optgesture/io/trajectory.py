@@ -54,7 +54,6 @@ Version 1 files (absolute paths into the writer's install, no hashes) are read a
 from __future__ import annotations
 
 import json
-from dataclasses import asdict
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -62,99 +61,17 @@ import numpy as np
 import orjson
 
 from optgesture.errors import TrajectoryFormatError
-from optgesture.io.atomic import write_atomic
-from optgesture.io.document import (
-    audience_block,
-    clean,
-    effectors_block,
-    run_block,
-    schedule_block,
-    solver_block,
-)
 from optgesture.io.files import read_text
-from optgesture.io.integrity import content_hash
 from optgesture.io.migrate import migrate
-from optgesture.io.provenance import FILE_KEY, robot_block
+from optgesture.io.provenance import FILE_KEY
 
 if TYPE_CHECKING:
-    from optgesture.pipeline.result import Result
+    pass
 
 FORMAT = "optgesture.trajectory"
 VERSION = 2
 REQUIRED = ("joint_names", "times", "positions", "velocities", "accelerations", "robot")
 ARRAYS = ("positions", "velocities", "accelerations")
-
-
-def to_dict(result: Result, path: str | Path | None = None) -> dict[str, Any]:
-    """The trajectory document of a result.
-
-    Args:
-        result: the solve's result.
-        path: the file the document is written to: a user robot config is named relative
-            to its folder; None names it by its absolute path only.
-
-    """
-    from optgesture import __version__
-
-    r, tm = result.robot, result.timed
-    st = result.path.stats.to_dict()
-    doc = {
-        "format": FORMAT,
-        "version": VERSION,
-        "name": result.loaded.name,
-        "verified": result.verified,
-        "generator": f"optgesture {__version__}",
-        "robot": robot_block(r, path),
-        "joint_names": list(r.joint_names),
-        "continuous": r.continuous,
-        "times": tm.times,
-        "positions": tm.positions,
-        "velocities": tm.velocities,
-        "accelerations": tm.accelerations,
-        "end_effectors": effectors_block(result),
-        "object": {
-            "source": result.obj.source,
-            "size": result.obj.size,
-            "T_base_object": result.obj.T_base_object,
-            "T_object_file": result.obj.T_object_file,
-            "depiction": result.samples.depiction or None,
-        },
-        "spec": result.loaded.spec.model_dump(mode="json"),
-        "solver": solver_block(st),
-        "timing": {
-            "duration": tm.duration,
-            "minimal_duration": tm.minimal_duration,
-            "requested_duration": tm.requested_duration,
-            "duration_feasible": tm.duration_feasible,
-            "limit_scale": tm.limit_scale,
-            "rate": result.loaded.spec.timing.rate,
-            **schedule_block(result),
-        },
-        "audience": audience_block(result),
-        "fit": fit_block(result),
-        "degradation": list(getattr(result, "degradation", [])),
-        "verification": {
-            "passed": result.report.passed,
-            "checks": [asdict(c) for c in result.report.checks],
-            "targets": list(result.report.targets),
-            "metrics": result.report.metrics,
-        },
-        "run": run_block(st),
-    }
-    doc = clean(doc)
-    doc["verification"]["content_hash"] = content_hash(doc)
-    return doc
-
-
-def fit_block(result: Result) -> dict[str, Any]:
-    """The fitting block: its one-line summary and its steps."""
-    from optgesture.timing.fit import summary
-
-    steps = tuple(getattr(result, "fit", ()))
-    return {
-        "summary": summary(steps, getattr(result, "schedule", None)),
-        "steps": [st.to_dict() for st in steps],
-    }
 
 
 def _rows(values: list) -> str:
@@ -170,25 +87,18 @@ def _rows(values: list) -> str:
     return text
 
 
-def to_dict_text(result: Result, path: str | Path | None = None) -> str:
-    """The trajectory document of a result, as the text of a trajectory file.
+def dumps(doc: dict[str, Any]) -> str:
+    """A trajectory document (JSON-ready) as the text of a trajectory file.
 
     Indented one space per level, except the sampled arrays (``times``, ``positions``,
-    ``velocities``, ``accelerations``): one sample per line, without spaces. ``path`` as
-    :func:`to_dict` takes it.
+    ``velocities``, ``accelerations``): one sample per line, without spaces.
     """
-    doc = to_dict(result, path)
     sampled = ("times", *ARRAYS)
     marks = {k: f"@@optgesture-{k}@@" for k in sampled}
     text = json.dumps({k: marks.get(k, v) for k, v in doc.items()}, indent=1, allow_nan=False)
     for k in sampled:
         text = text.replace(json.dumps(marks[k]), _rows(doc[k]), 1)
     return text + "\n"
-
-
-def write_trajectory(result: Result, path: str | Path) -> Path:
-    """Write a result's trajectory file atomically (temp file in the same folder, rename)."""
-    return write_atomic(path, to_dict_text(result, path))
 
 
 def read_trajectory(path: str | Path) -> dict[str, Any]:

@@ -32,9 +32,9 @@ from typing import Any
 
 import casadi as ca
 
+from optgesture.atomic import write_atomic
 from optgesture.cache import private_cache_dir, untrusted
 from optgesture.errors import OptGestureError
-from optgesture.io.atomic import write_atomic
 
 log = logging.getLogger(__name__)
 

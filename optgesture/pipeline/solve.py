@@ -18,8 +18,7 @@ from typing import Any, cast
 
 import numpy as np
 
-from optgesture.errors import SolveError, SpecError, UnreachableTargetsError
-from optgesture.nlp.stats import SolveStats
+from optgesture.errors import SolveError, SolverStatistics, SpecError, UnreachableTargetsError
 from optgesture.pipeline.degrade import Body, classify, next_step, with_steps
 from optgesture.pipeline.objects import resolve_robot
 from optgesture.pipeline.once import solve_once
@@ -198,7 +197,7 @@ class _Run:
         return result
 
 
-def _count(total: dict[str, float], stats: SolveStats | None) -> None:
+def _count(total: dict[str, float], stats: SolverStatistics | None) -> None:
     """Add a solve's Ipopt iterations and time [s] (all its attempts) to a running total."""
     if stats is not None:
         total["iterations"] += stats.total_iterations

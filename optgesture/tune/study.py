@@ -22,8 +22,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from optgesture.atomic import write_atomic
 from optgesture.errors import MissingExtraError, OptGestureError, first_line
-from optgesture.io.atomic import write_atomic
 from optgesture.pipeline import solve
 from optgesture.spec import spec_from_dict
 from optgesture.spec.load import read_yaml, set_key

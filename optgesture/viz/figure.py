@@ -2,7 +2,7 @@
 
 Matplotlib is used through its object API with the Agg canvas only (no pyplot state, no
 display). A PNG is rendered to bytes first, then written with
-:func:`optgesture.io.atomic.write_atomic`, so a failed plot never leaves a partial file.
+:func:`optgesture.atomic.write_atomic`, so a failed plot never leaves a partial file.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from typing import Any
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from optgesture.io.atomic import write_atomic
+from optgesture.atomic import write_atomic
 from optgesture.robot.model import Robot
 
 logger = logging.getLogger(__name__)

@@ -22,8 +22,8 @@ from typing import Any, cast
 
 import numpy as np
 
+from optgesture.atomic import write_atomic
 from optgesture.cache import cache_dir
-from optgesture.io.atomic import write_atomic
 
 log = logging.getLogger(__name__)
 

@@ -21,8 +21,8 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from optgesture.atomic import write_atomic
 from optgesture.errors import OptGestureError
-from optgesture.io.atomic import write_atomic
 from optgesture.robot.model import package_dirs
 from optgesture.viz.meshes import display_mesh
 from optgesture.viz.objects import object_mesh, robot_of

@@ -5,7 +5,7 @@
 
 Every function takes the document returned by :func:`optgesture.io.trajectory.read_trajectory`
 and writes one PNG atomically (rendered to bytes first, then
-:func:`optgesture.io.atomic.write_atomic`), so a failed plot never leaves a partial file.
+:func:`optgesture.atomic.write_atomic`), so a failed plot never leaves a partial file.
 Matplotlib is used through its object API with the Agg canvas only (no pyplot state, no
 display).
 """

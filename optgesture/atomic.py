@@ -43,7 +43,7 @@ def remove_stale_temps(folder: str | Path) -> list[Path]:
     Only files named as :func:`write_atomic` names them are considered, and only those whose
     process no longer exists (this process's own are in use).
     """
-    removed = []
+    removed: list[Path] = []
     try:
         entries = list(os.scandir(folder))
     except OSError:
