@@ -21,8 +21,10 @@ from pathlib import Path
 from typing import Any, cast
 
 import numpy as np
+import trimesh
 
 from optgesture.cache import cache_dir
+from optgesture.collision.geometry import mesh_triangles
 from optgesture.io.atomic import write_atomic
 
 log = logging.getLogger(__name__)
@@ -53,8 +55,6 @@ def simplify(vertices: np.ndarray, faces: np.ndarray, max_faces: int) -> tuple[A
         (vertices (float32), faces (uint32)).
 
     """
-    import trimesh
-
     mesh = trimesh.Trimesh(vertices, faces, process=True)
     if len(mesh.faces) > max_faces:
         mesh = mesh.simplify_quadric_decimation(face_count=max_faces)
@@ -84,8 +84,6 @@ def display_mesh(geometry_object: Any, max_faces: int = MAX_FACES) -> tuple[Any,
         mesh read from a file (Pinocchio's own loading applies then).
 
     """
-    from optgesture.collision.geometry import mesh_triangles
-
     shape = geometry_object.geometry
     path = Path(geometry_object.meshPath or "")
     if not path.is_file() or not hasattr(shape, "tri_indices") or shape.num_tris == 0:

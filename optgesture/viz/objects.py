@@ -9,7 +9,9 @@ import numpy as np
 
 from optgesture.errors import OptGestureError, TrajectoryFormatError
 from optgesture.io.provenance import FILE_KEY, resolve
+from optgesture.legibility.contour import region_rings
 from optgesture.robot.model import Robot, load_robot
+from optgesture.shapes import load_mesh, make_primitive, normalize, silhouette
 
 log = logging.getLogger(__name__)
 _WARNED: set[tuple[str, str]] = set()  # (file, warning) logged already: playback and plots
@@ -58,8 +60,6 @@ def object_mesh(doc: dict[str, Any]) -> Any | None:
     A primitive is rebuilt from the resolved spec; a mesh file is read again from its path
     (it may have moved since the solve: then None, with a warning).
     """
-    from optgesture.shapes import load_mesh, make_primitive, normalize
-
     obj = (doc.get("spec") or {}).get("object") or {}
     placed = doc.get("object") or {}
     try:
@@ -87,8 +87,6 @@ def object_silhouette(doc: dict[str, Any], basis: np.ndarray, origin: np.ndarray
         be rebuilt.
 
     """
-    from optgesture.shapes import silhouette
-
     mesh = object_mesh(doc)
     if mesh is None:
         return None
@@ -117,8 +115,6 @@ def object_contour(doc: dict[str, Any], basis: np.ndarray, origin: np.ndarray) -
         cannot be rebuilt.
 
     """
-    from optgesture.legibility.contour import region_rings
-
     mesh = object_mesh(doc)
     if mesh is None:
         return []

@@ -20,9 +20,12 @@ from typing import Any
 
 import numpy as np
 import pinocchio as pin
+from scipy.spatial.transform import Rotation
 
+from optgesture.collision.proxies import proxy_geometry
 from optgesture.errors import OptGestureError
 from optgesture.io.atomic import write_atomic
+from optgesture.legibility.viewers import FRONT
 from optgesture.robot.model import package_dirs
 from optgesture.viz.meshes import display_mesh
 from optgesture.viz.objects import object_mesh, robot_of
@@ -36,6 +39,8 @@ LOOP = float("inf")  # repetitions of the animation: it loops until the page is 
 
 
 def _meshcat() -> tuple[Any, Any, Any, Any]:
+    # meshcat is imported here and after this guard only (viz.scene too): a missing meshcat (a
+    # dependency) is a one-line error, not a traceback
     try:
         import meshcat
         import meshcat.geometry as mg
@@ -48,7 +53,7 @@ def _meshcat() -> tuple[Any, Any, Any, Any]:
 
 def new_visualizer(title: str = "optgesture") -> Any:
     """A meshcat Visualizer that records its scene in process (no server)."""
-    from optgesture.viz.scene import SceneRecorder
+    from optgesture.viz.scene import SceneRecorder  # meshcat's: after the guard, as below
 
     meshcat = _meshcat()[0]
     return meshcat.Visualizer(window=SceneRecorder(title))
@@ -74,8 +79,6 @@ def _visual_model(robot: Any) -> tuple[pin.Model, pin.GeometryModel]:
     """
     model = robot.full_model
     if not robot.meshes:
-        from optgesture.collision.proxies import proxy_geometry
-
         return model, proxy_geometry(robot, str(robot.config_path), model)
     geom = pin.buildGeomFromUrdf(
         model, str(robot.urdf_path), pin.GeometryType.VISUAL, package_dirs=package_dirs(robot)
@@ -125,8 +128,6 @@ def _viewers(doc: dict[str, Any]) -> np.ndarray:
     eyes = [v["position"] for v in (doc.get("audience") or {}).get("viewers") or []]
     if eyes:
         return np.asarray(eyes, float)
-    from optgesture.legibility.viewers import FRONT
-
     centre = np.asarray(doc["object"]["T_base_object"], float)[:3, 3]
     view = np.asarray(doc["spec"]["sampling"]["view_direction"], float)
     reach = 0.5 * float(doc["object"]["size"]) + FRONT
@@ -225,8 +226,7 @@ def _animation(vis: Any, viz: Any, Q: np.ndarray, fps: float) -> Any:
     converted together. Only position and orientation are animated: each node's scale (the
     mesh scale) stays as ``viz.display`` set it.
     """
-    from meshcat.animation import Animation, AnimationClip, AnimationTrack
-    from scipy.spatial.transform import Rotation
+    from meshcat.animation import Animation, AnimationClip, AnimationTrack  # after the guard
 
     model, data = viz.model, viz.data
     gmodel, gdata = viz.visual_model, viz.visual_data
