@@ -47,16 +47,10 @@ if str(ROOT) not in sys.path:
 from common import cache_folder, cpu_model, run_main  # noqa: E402 - benchmarks/common.py
 
 from optgesture.errors import OptGestureError, SolveError  # noqa: E402
-from optgesture.optimize.ik import solve_ik  # noqa: E402
-from optgesture.optimize.solve import optimize  # noqa: E402
-from optgesture.pipeline import (  # noqa: E402
-    load_spec,
-    make_goals,
-    place_object,
-    resolve_robot,
-    sample_object,
-    solve,
-)
+from optgesture.nlp.ik import solve_ik  # noqa: E402
+from optgesture.nlp.solve import optimize  # noqa: E402
+from optgesture.pipeline import prepare_scene, solve  # noqa: E402
+from optgesture.spec import load_spec  # noqa: E402
 from optgesture.timing.retime import retime  # noqa: E402
 
 SPEC = ROOT / "problems" / "pr2_ball.yaml"
@@ -183,15 +177,15 @@ class OptimizerBench:
         t0 = time.perf_counter()
         try:
             self.path = optimize(self.robot, self.goals, self.settings)
-            self.out["warmup_status"] = self.path.stats["status"]
-            self.out["build_time_s"] = self.path.stats["build_time"]
-            self.out["jit_cached"] = self.path.stats.get("jit_cached", False)
+            self.out["warmup_status"] = self.path.stats.status
+            self.out["build_time_s"] = self.path.stats.build_time
+            self.out["jit_cached"] = self.path.stats.jit_cached
         except SolveError as exc:
             self.failures.append(
-                {"run": "warm-up", "status": exc.stats.get("status"), "msg": str(exc)}
+                {"run": "warm-up", "status": getattr(exc.stats, "status", None), "msg": str(exc)}
             )
-            if "build_time" in exc.stats:
-                self.out["build_time_s"] = exc.stats["build_time"]
+            if exc.stats is not None:
+                self.out["build_time_s"] = exc.stats.build_time
         except OptGestureError as exc:  # building / compiling the NLP failed
             self.failures.append({"run": "build", "status": None, "msg": str(exc)})
             self.broken = True
@@ -205,21 +199,21 @@ class OptimizerBench:
             p = optimize(self.robot, self.goals, self.settings)
         except SolveError as exc:
             self.failures.append(
-                {"run": "timed", "status": exc.stats.get("status"), "msg": str(exc)}
+                {"run": "timed", "status": getattr(exc.stats, "status", None), "msg": str(exc)}
             )
             st = exc.stats
-            if "solve_time" in st:  # a failed solve still costs time: keep it in the median
-                self.solve.append(st["solve_time"])
-                self.ws.append(st.get("warm_start_time", 0.0))
-                self.iters.append(st.get("iterations", -1))
+            if st is not None:  # a failed solve still costs time: keep it in the median
+                self.solve.append(st.solve_time)
+                self.ws.append(st.warm_start_time)
+                self.iters.append(st.iterations)
             return
         self.wall.append(time.perf_counter() - t0)
         self.cpu.append(time.process_time() - c0)
-        self.solve.append(p.stats["solve_time"])
-        self.ws.append(p.stats["warm_start_time"])
-        self.iters.append(p.stats["iterations"])
-        self.statuses.append(p.stats["status"])
-        self.out["knots"] = p.stats["knots"]
+        self.solve.append(p.stats.solve_time)
+        self.ws.append(p.stats.warm_start_time)
+        self.iters.append(p.stats.iterations)
+        self.statuses.append(p.stats.status)
+        self.out["knots"] = p.stats.knots
         self.path = p
 
     def result(self) -> dict:
@@ -248,7 +242,7 @@ class OptimizerBench:
         out.setdefault("build_time_s", math.nan)
         path, robot = self.path, self.robot
         if path is not None:
-            out["objective"] = path.stats["objective"]
+            out["objective"] = path.stats.objective
             out["tracking"] = tracking(robot, self.goals, path.angles, path.knot_of_tuple, self.sep)
             try:
                 out["trajectory_duration_s"] = retime(
@@ -329,10 +323,7 @@ def _attempt_label(attempts: list[dict]) -> str:
 #: The functions ``optgesture.pipeline.solve()`` calls, by the stage they are counted in.
 STAGES = {
     "load_spec": "load",
-    "resolve_robot": "prep",
-    "place_object": "prep",
-    "sample_object": "prep",
-    "make_goals": "prep",
+    "prepare_scene": "prep",
     "optimize": "optimize",
     "retime": "retime",
     "verify": "verify",
@@ -343,34 +334,39 @@ STAGES = {
 def instrumented_pipeline(times: dict[str, float], calls: dict[str, int]):
     """Time the stages inside ``optgesture.solve()``, in its own sequence and retries.
 
-    Wraps the names ``optgesture.pipeline`` looks its stages up by (module globals, restored on
-    exit) with timers that add to ``times[stage]`` and count ``calls[name]``. Nothing is copied
-    from the pipeline, so the split follows it when its retry logic changes. The wrappers cost
-    about a microsecond per call. A stage that the module no longer has is left out.
+    Wraps the names the pipeline's modules look their stages up by (module globals, restored
+    on exit) with timers that add to ``times[stage]`` and count ``calls[name]``. Nothing is
+    copied from the pipeline, so the split follows it when its retry logic changes. The
+    wrappers cost about a microsecond per call. A stage that no module has is left out.
     """
-    import optgesture.pipeline as pl
+    import importlib
 
-    saved: dict[str, Any] = {}
-    for name, stage in STAGES.items():
-        fn = getattr(pl, name, None)
-        if not callable(fn):
-            continue
-        saved[name] = fn
+    modules = [
+        importlib.import_module(f"optgesture.pipeline.{m}")
+        for m in ("solve", "scene", "once", "retries")
+    ]
+    saved: list[tuple[Any, str, Any]] = []
+    for module in modules:
+        for name, stage in STAGES.items():
+            fn = getattr(module, name, None)
+            if not callable(fn):
+                continue
+            saved.append((module, name, fn))
 
-        def wrapper(*a, _fn=fn, _stage=stage, _name=name, **k):
-            t0 = time.perf_counter()
-            try:
-                return _fn(*a, **k)
-            finally:
-                times[_stage] = times.get(_stage, 0.0) + time.perf_counter() - t0
-                calls[_name] = calls.get(_name, 0) + 1
+            def wrapper(*a, _fn=fn, _stage=stage, _name=name, **k):
+                t0 = time.perf_counter()
+                try:
+                    return _fn(*a, **k)
+                finally:
+                    times[_stage] = times.get(_stage, 0.0) + time.perf_counter() - t0
+                    calls[_name] = calls.get(_name, 0) + 1
 
-        setattr(pl, name, wrapper)
+            setattr(module, name, wrapper)
     try:
         yield
     finally:
-        for name, fn in saved.items():
-            setattr(pl, name, fn)
+        for module, name, fn in saved:
+            setattr(module, name, fn)
 
 
 def staged_solve(spec_path: Path) -> dict:
@@ -385,7 +381,7 @@ def staged_solve(spec_path: Path) -> dict:
     return {
         "times": times,
         "calls": calls,
-        "attempts": len(r.path.stats.get("attempts", [None])),
+        "attempts": len(r.path.stats.attempts or [None]),
         "verified": r.verified,
     }
 
@@ -417,7 +413,7 @@ class PipelineBench:
             return
         self.wall.append(time.perf_counter() - t0)
         self.cpu.append(time.process_time() - c0)
-        st = r.path.stats
+        st = r.path.stats.to_dict()
         att = st.get("attempts", [{"separation_margin": 0.0, "midpoints": False}])
         self.ipopt.append(st.get("total_solve_time", st["solve_time"]))
         self.iters.append(st.get("total_iterations", st["iterations"]))
@@ -480,7 +476,7 @@ class PipelineBench:
                     "summary": r.report.summary(),
                     "failed_checks": [c.name for c in r.report.checks if not c.passed],
                     "verify_metrics": dict(r.report.metrics),
-                    "attempt_details": r.path.stats.get("attempts"),
+                    "attempt_details": r.path.stats.to_dict().get("attempts"),
                 }
             )
         if self.stage_runs:
@@ -899,12 +895,9 @@ def run(args: argparse.Namespace, cache: Path) -> dict:
         "jit_scaling": bool(args.jit_scaling),
     }
 
-    # goals built once with the pipeline stages, as solve() builds them
-    loaded = load_spec(SPEC)
-    robot = resolve_robot(loaded)
-    obj = place_object(loaded, robot)
-    samples = sample_object(loaded, obj, robot)
-    goals = make_goals(loaded, robot, obj, samples)
+    # goals built once by the scene solve() starts from
+    scene = prepare_scene(load_spec(SPEC))
+    loaded, robot, goals = scene.loaded, scene.robot, scene.goals
     settings = loaded.spec.optimization
     dmin = (
         robot.config.min_effector_distance

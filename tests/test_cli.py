@@ -289,10 +289,12 @@ def test_light_verbs_import_no_heavy_library(args):
     )[:5]
 
 
-def test_a_solving_verb_imports_them():
-    """The reading sees the heavy libraries where a verb does import them."""
-    modules = imported("validate", str(REFERENCE))
-    assert set(HEAVY) <= {m.split(".")[0] for m in modules}
+def test_a_verb_that_prepares_a_scene_imports_them():
+    """The reading sees the heavy libraries where a verb does import them: validate prepares
+    the scene (Pinocchio, trimesh, Coal's view checks) and builds no NLP (no CasADi)."""
+    modules = {m.split(".")[0] for m in imported("validate", str(REFERENCE))}
+    assert {"pinocchio", "coal", "trimesh"} <= modules
+    assert "casadi" not in modules
 
 
 # --- schema and version ---------------------------------------------------------------------

@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 
 from optgesture.cli import app, common
 from optgesture.collision.robot_check import check_robot
-from optgesture.optimize.ik import solve_ik
+from optgesture.nlp.ik import solve_ik
 from optgesture.robot.config import ROBOTS_DIR
 from optgesture.robot.workspace import _UNITS, _sides
 from tests.utils import DATA, is_one_line, needs_icub

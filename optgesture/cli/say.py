@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
-from typing import TYPE_CHECKING, Annotated
+from typing import TYPE_CHECKING, Annotated, cast
 
 import typer
 from rich.markup import escape
@@ -23,9 +23,9 @@ from optgesture.errors import (
 from optgesture.io.atomic import write_atomic
 
 if TYPE_CHECKING:
+    from optgesture.front.salience.context import Context, Setting, Strategy
+    from optgesture.front.say import Decision
     from optgesture.robot.model import Robot
-    from optgesture.salience import Context
-    from optgesture.say import Decision
 
 
 @app.command()
@@ -62,8 +62,8 @@ def say(  # 13 parameters: typer reads the verb's flags from its signature
 
     Writes OUTPUT/trajectory.json and OUTPUT/choices.json (every choice and why).
     """
+    from optgesture.front.say import choose
     from optgesture.robot.model import load_robot  # here for start-up time: Pinocchio
-    from optgesture.say import choose
 
     setup_logging(verbose)
     context = _context(viewers, setting, importance, strategy, weight, seed, context_file)
@@ -90,8 +90,7 @@ def _context(  # 7 parameters: say's flags that make its context
 ) -> Context:
     """The context: the flags given, over ``--context``'s file, over the defaults (exit 2)."""
     # here for start-up time: salience loads the catalog (trimesh)
-    from optgesture.salience import Context
-    from optgesture.salience.rank import FACTORS, context_from_file
+    from optgesture.front.salience.context import FACTORS, Context, context_from_file
 
     for name, value, valid in (
         ("--setting", setting, ("public", "one_to_one")),
@@ -106,9 +105,9 @@ def _context(  # 7 parameters: say's flags that make its context
         raise bad_input(exc) from None
     return Context(
         viewers if viewers is not None else base.viewers,
-        setting if setting is not None else base.setting,
+        cast("Setting | None", setting if setting is not None else base.setting),
         importance if importance is not None else base.importance,
-        strategy if strategy is not None else base.strategy,
+        cast("Strategy | None", strategy if strategy is not None else base.strategy),
         {**base.weights, **weights},
         seed if seed else base.seed,
     )
@@ -117,9 +116,9 @@ def _context(  # 7 parameters: say's flags that make its context
 def _gesture(decision: Decision, rob: Robot, context: Context, folder: Path) -> None:
     """Print the choices, solve the gesture, write it and choices.json (exit 1: unverified)."""
     # here for start-up time: the solve's modules load CasADi and Pinocchio
+    from optgesture.front.say import gesture_spec
     from optgesture.io.trajectory import fit_block, write_trajectory
     from optgesture.pipeline import solve as solve_spec
-    from optgesture.say import gesture_spec
     from optgesture.spec import spec_from_dict
 
     report = decision.report()

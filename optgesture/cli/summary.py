@@ -51,13 +51,12 @@ def _motion_line(m: dict) -> str:
 def _solver_rows(table: Table, result: Result) -> None:
     """The solver's status and effort, the duration, the phases and the speech's start."""
     st, tm = result.path.stats, result.timed
-    attempts = st.get("attempts", [])
+    attempts = st.attempts or ()
     tries = f" in {len(attempts)} solves" if len(attempts) > 1 else ""
     table.add_row(
         "solver",
-        f"{st['status']}, {st.get('total_iterations', st['iterations'])} iterations{tries}, "
-        f"{1e3 * st.get('total_solve_time', st['solve_time']):.0f} ms "
-        f"(+{1e3 * st['build_time']:.0f} ms build)",
+        f"{st.status}, {st.total_iterations} iterations{tries}, "
+        f"{1e3 * st.total_solve_time:.0f} ms (+{1e3 * st.build_time:.0f} ms build)",
     )
     dur = f"{tm.duration:.3f} s (shortest feasible {tm.minimal_duration:.3f} s)"
     if not tm.duration_feasible:
@@ -90,7 +89,9 @@ def _legibility_rows(table: Table, result: Result) -> None:
 
 def _changed_rows(table: Table, result: Result) -> None:
     """What fitting the stroke to its budget and degrading the shape changed, step by step."""
-    from optgesture.degrade import short_value  # here for start-up time: the solve's modules
+    from optgesture.pipeline.degrade import (
+        short_value,  # here for start-up time: the solve's modules
+    )
     from optgesture.timing.fit import summary
 
     for fit in getattr(result, "fit", ()):
@@ -130,7 +131,7 @@ def _accuracy_rows(table: Table, result: Result) -> None:
     if "stroke_sparc" in m:
         table.add_row("motion", _motion_line(m))
     if result.robot.n_effectors > 1:
-        table.add_row("closest hands", f"{1e3 * m['min_effector_distance_m']:.0f} mm")
+        table.add_row("closest hands", f"{1e3 * float(m['min_effector_distance_m']):.0f} mm")
 
 
 def print_result(result: Result) -> None:

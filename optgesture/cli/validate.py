@@ -14,25 +14,18 @@ from optgesture.errors import OptGestureError
 
 if TYPE_CHECKING:
     from optgesture.goals import GoalSet
-    from optgesture.pipeline import PlacedObject
     from optgesture.robot.model import Robot
     from optgesture.shapes import Samples
+    from optgesture.shapes.placed import PlacedObject
     from optgesture.spec import LoadedSpec
 
 
 def _check_problem(loaded: LoadedSpec) -> tuple[Robot, PlacedObject, Samples, GoalSet]:
-    """What ``validate`` checks of one problem; its robot, object, samples and goals."""
-    # here for start-up time: CasADi, Pinocchio, trimesh
-    from optgesture import pipeline
-    from optgesture.legibility.candidates import shape_candidates
+    """What ``validate`` checks of one problem: the scene ``solve`` would start from."""
+    from optgesture.pipeline.scene import prepare_scene  # here for start-up time: CasADi...
 
-    pipeline.speech_of(loaded)
-    robot = pipeline.resolve_robot(loaded)
-    obj = pipeline.place_object(loaded, robot)
-    samples = pipeline.sample_object(loaded, obj, robot)
-    if loaded.spec.object.keyframes is None:
-        shape_candidates(loaded, obj)  # checks legibility.distractors
-    return robot, obj, samples, pipeline.make_goals(loaded, robot, obj, samples)
+    scene = prepare_scene(loaded)
+    return scene.robot, scene.obj, scene.samples, scene.goals
 
 
 def _what(samples: Samples) -> str:

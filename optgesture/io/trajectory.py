@@ -70,7 +70,7 @@ from optgesture.io.migrate import migrate
 from optgesture.io.provenance import FILE_KEY, robot_block
 
 if TYPE_CHECKING:
-    from optgesture.pipeline import Result
+    from optgesture.pipeline.result import Result
 
 FORMAT = "optgesture.trajectory"
 VERSION = 2
@@ -137,7 +137,7 @@ def to_dict(result: Result, path: str | Path | None = None) -> dict[str, Any]:
                 "targets": targets,
             }
         )
-    st = result.path.stats
+    st = result.path.stats.to_dict()
     run_keys = (
         "solve_time",
         "build_time",
