@@ -89,7 +89,7 @@ def _context(  # 7 parameters: say's flags that make its context
     context_file: Path | None,
 ) -> Context:
     """The context: the flags given, over ``--context``'s file, over the defaults (exit 2)."""
-    # here for start-up time: salience loads the catalog (trimesh)
+    # here for start-up time: the context's model loads pydantic and the YAML reader
     from optgesture.front.salience.context import FACTORS, Context, context_from_file
 
     for name, value, valid in (

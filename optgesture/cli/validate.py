@@ -22,7 +22,8 @@ if TYPE_CHECKING:
 
 def _check_problem(loaded: LoadedSpec) -> tuple[Robot, PlacedObject, Samples, GoalSet]:
     """What ``validate`` checks of one problem: the scene ``solve`` would start from."""
-    from optgesture.pipeline.scene import prepare_scene  # here for start-up time: CasADi...
+    # here for start-up time: the scene loads Pinocchio, Coal and trimesh
+    from optgesture.pipeline.scene import prepare_scene
 
     scene = prepare_scene(loaded)
     return scene.robot, scene.obj, scene.samples, scene.goals
