@@ -8,12 +8,6 @@ from optgesture.nlp.constraints import separation
 from optgesture.nlp.costs import COSTS, orientation, tracking, velocity
 from optgesture.nlp.structure import Structure, parameter_layout
 from optgesture.nlp.terms import CostTerm, context
-from optgesture.robot.model import load_robot
-
-
-@pytest.fixture(scope="module")
-def pr2():
-    return load_robot("pr2")
 
 
 def _context(robot, knots=3, tuples=(0, 2), orientation="axis"):
