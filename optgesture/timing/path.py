@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import copy
 import functools
-import logging
 import math
 from dataclasses import dataclass
 from typing import Any
@@ -19,8 +18,6 @@ from typing import Any
 import numpy as np
 
 from optgesture.errors import RetimingError
-
-logger = logging.getLogger(__name__)
 
 #: Consecutive knots closer than this fraction of the path length are merged [-].
 MERGE_TOLERANCE = 1e-9
