@@ -333,3 +333,35 @@ def test_bad_order(order: object, message: str) -> None:
 def test_bad_approach_axis_shape() -> None:
     with pytest.raises(GoalError, match="approach_axis"):
         _build(approach_axis=np.ones((3, 3)))
+
+
+@pytest.mark.parametrize(
+    ("manual", "order", "count", "argument"),
+    [
+        ([[0, 1], [1, 2]], "auto", 4, "manual_tuples"),  # a sample used twice
+        ([[0, 1], [2, 9]], "auto", 4, "manual_tuples"),  # out of range
+        (None, [0, 0], 4, "order"),  # not a permutation
+        (None, "random", 4, "order"),
+        (None, "auto", 5, "points"),  # 5 points, 2 hands
+    ],
+)
+def test_a_goal_error_names_the_argument_at_fault(manual, order, count, argument) -> None:
+    """The pipeline maps the argument to the YAML key; it never reads the message."""
+    from optgesture.goals import GoalError, build_goalset
+
+    rng = np.random.default_rng(0)
+    points = rng.normal(size=(count, 3))
+    samples = Samples(points, points / np.linalg.norm(points, axis=1, keepdims=True), "surface")
+    with pytest.raises(GoalError) as exc:
+        build_goalset(
+            samples,
+            np.eye(4),
+            (0.0, 0.0, 1.0),
+            2,
+            (1.0, -1.0),
+            (0, 0, 0),
+            (0, 1, 0),
+            manual_tuples=manual,
+            order=order,
+        )
+    assert exc.value.argument == argument, str(exc.value)

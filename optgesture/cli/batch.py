@@ -27,7 +27,7 @@ from optgesture.errors import OptGestureError
 if TYPE_CHECKING:
     from collections.abc import Callable
 
-    from optgesture.batch.backends import Backend
+    from optgesture.batch.backend import Backend
     from optgesture.batch.runner import Summary
     from optgesture.batch.sweep import Job
     from optgesture.batch.worker import Outcome

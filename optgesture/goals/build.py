@@ -28,23 +28,32 @@ def _is_int(value: object) -> bool:
 
 def _check_manual_tuples(manual: Sequence[Sequence[int]], count: int, n: int) -> np.ndarray:
     if len(manual) == 0:
-        raise GoalError("manual_tuples is empty")
+        raise GoalError("manual_tuples is empty", "manual_tuples")
     used: dict[int, int] = {}
     for t, entry in enumerate(manual):
         if isinstance(entry, str | bytes) or not isinstance(entry, Sequence | np.ndarray):
-            raise GoalError(f"manual tuple {t} must be a list of {n} sample indices")
+            raise GoalError(
+                f"manual tuple {t} must be a list of {n} sample indices", "manual_tuples"
+            )
         if len(entry) != n:
-            raise GoalError(f"manual tuple {t} has {len(entry)} indices, expected n={n}")
+            raise GoalError(
+                f"manual tuple {t} has {len(entry)} indices, expected n={n}", "manual_tuples"
+            )
         for index in entry:
             if not _is_int(index):
                 raise GoalError(
-                    f"manual tuple {t}: sample index {short_repr(index)} is not an integer"
+                    f"manual tuple {t}: sample index {short_repr(index)} is not an integer",
+                    "manual_tuples",
                 )
             if not 0 <= index < count:
-                raise GoalError(f"manual tuple {t}: sample index {index} out of range [0, {count})")
+                raise GoalError(
+                    f"manual tuple {t}: sample index {index} out of range [0, {count})",
+                    "manual_tuples",
+                )
             if int(index) in used:
                 raise GoalError(
-                    f"manual tuple {t}: sample {index} already used in tuple {used[int(index)]}"
+                    f"manual tuple {t}: sample {index} already used in tuple {used[int(index)]}",
+                    "manual_tuples",
                 )
             used[int(index)] = t
     return np.array([[int(i) for i in entry] for entry in manual], dtype=int)
@@ -54,7 +63,7 @@ def _check_order(order: Sequence[int] | np.ndarray, m: int) -> np.ndarray:
     values = list(order)
     bad = [v for v in values if not _is_int(v)]
     if bad:
-        raise GoalError(f"order must contain integers, got {short_repr(bad[0])}")
+        raise GoalError(f"order must contain integers, got {short_repr(bad[0])}", "order")
     counts = np.bincount([v for v in values if 0 <= v < m], minlength=m)
     problems = []
     if outside := sorted({int(v) for v in values if not 0 <= v < m}):
@@ -64,7 +73,9 @@ def _check_order(order: Sequence[int] | np.ndarray, m: int) -> np.ndarray:
     if duplicated := np.flatnonzero(counts > 1).tolist():
         problems.append(f"duplicated {duplicated}")
     if problems:
-        raise GoalError(f"order must be a permutation of range({m}): " + ", ".join(problems))
+        raise GoalError(
+            f"order must be a permutation of range({m}): " + ", ".join(problems), "order"
+        )
     return np.asarray(values, dtype=int)
 
 
@@ -135,7 +146,8 @@ def _sequence(order: str | Sequence[int] | np.ndarray, tuples: np.ndarray) -> np
     if isinstance(order, str):
         if order != "auto":
             raise GoalError(
-                f"order must be 'auto' or a list of tuple indices, got {short_repr(order)}"
+                f"order must be 'auto' or a list of tuple indices, got {short_repr(order)}",
+                "order",
             )
         return order_tuples(tuples)
     return _check_order(order, len(tuples))

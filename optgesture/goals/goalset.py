@@ -10,7 +10,17 @@ from optgesture.errors import OptGestureError
 
 
 class GoalError(OptGestureError):
-    """Goals cannot be built: bad grouping input, manual tuples or manual order."""
+    """Goals cannot be built: bad grouping input, manual tuples or manual order.
+
+    Attributes:
+        argument: the argument of :func:`optgesture.goals.build_goalset` at fault
+            (``manual_tuples``, ``order``, ``points``, ``grouping``), or None.
+
+    """
+
+    def __init__(self, message: str, argument: str | None = None) -> None:
+        self.argument = argument
+        super().__init__(message)
 
 
 @dataclass(frozen=True)

@@ -104,7 +104,7 @@ def group_tuples(  # 8 parameters: the points, the hands' sides, the sagittal pl
     if sides.shape != (n,) or len(np.unique(sides)) != n:
         raise GoalError(f"effector_sides must be {n} distinct values, got {sides.tolist()}")
     if n > 2 and method == "mirror":
-        raise GoalError(f"grouping method 'mirror' needs 2 effectors, got {n}")
+        raise GoalError(f"grouping method 'mirror' needs 2 effectors, got {n}", "grouping")
     dist, normal = _signed_distances(points, sagittal_point, sagittal_normal)
     slabs = np.argsort(-dist, kind="stable").reshape(n, count // n)  # most positive first
     by_side = np.argsort(-sides, kind="stable")  # effector receiving slab k
@@ -152,7 +152,8 @@ def _checked(points: np.ndarray, n_effectors: int, method: str) -> tuple[np.ndar
     if count == 0 or count % n:
         raise GoalError(
             f"{count} points cannot form {n}-tuples: N must be a multiple of n={n}; "
-            f"use {valid_count_hint(count, n)}"
+            f"use {valid_count_hint(count, n)}",
+            "points",
         )
     return points, n, count
 

@@ -15,7 +15,7 @@ from optgesture.shapes import Samples
 from optgesture.shapes.placed import PlacedObject
 from optgesture.spec import LoadedSpec
 from optgesture.timing import TimedPath
-from optgesture.timing.fit import FitStep
+from optgesture.timing.fit_step import FitStep
 from optgesture.timing.phases import Schedule
 from optgesture.verify.report import Report
 

@@ -27,7 +27,8 @@ from optgesture.robot.dynamics import up_in_base
 from optgesture.robot.reach import arm_reach
 from optgesture.spec import LoadedSpec, load_spec, spec_from_dict
 from optgesture.stopwatch import recording, stage
-from optgesture.timing.fit import FitStep, measured, next_fit
+from optgesture.timing.fit import measured, next_fit
+from optgesture.timing.fit_step import FitStep
 from optgesture.verify import CheckName
 
 log = logging.getLogger(__name__)

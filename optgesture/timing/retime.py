@@ -16,11 +16,7 @@ from optgesture.stopwatch import timed
 from optgesture.timing.optimal import time_optimal
 from optgesture.timing.path import INTERPOLATIONS, knot_parameters
 from optgesture.timing.still import STILL, widen
-from optgesture.timing.timed import (  # sample_count: verify.py imports it from here
-    TimedPath,
-    sample_count,  # noqa: F401
-    stationary,
-)
+from optgesture.timing.timed import TimedPath, stationary
 
 
 @timed("retime")

@@ -10,7 +10,7 @@ import numpy as np
 
 from optgesture.spec.schema import TimingSpec
 from optgesture.timing.phases import SYNC_TOLERANCE, Schedule
-from optgesture.timing.retime import TimedPath
+from optgesture.timing.timed import TimedPath
 from optgesture.verify.names import CheckName
 from optgesture.verify.report import Check
 

@@ -15,7 +15,7 @@ from scipy.interpolate import CubicHermiteSpline
 from optgesture.goals.goalset import GoalSet
 from optgesture.robot.model import Robot
 from optgesture.stopwatch import timed
-from optgesture.timing.retime import sample_count
+from optgesture.timing.timed import sample_count
 from optgesture.verify.dynamics import effort_check
 from optgesture.verify.limits import finite_check, limit_checks
 from optgesture.verify.names import CheckName
