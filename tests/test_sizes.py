@@ -1,8 +1,7 @@
 """Module and function sizes (issue 18): no module over 300 lines; no function over 60 lines
 or with more than 7 parameters without a reason written beside its signature.
 
-Checked on the packages already brought within the limits; the others join the list as they
-are. A reason is a comment on the ``def`` line (``def f(  # 9 parameters: ...``).
+Checked on every module but the spec's (its schema is one 565-line module today). A reason is a comment on the ``def`` line (``def f(  # 9 parameters: ...``).
 """
 
 import ast
@@ -13,15 +12,8 @@ import pytest
 from tests.utils import ROOT
 
 PACKAGE = ROOT / "optgesture"
-CHECKED = [
-    *(
-        p
-        for d in ("batch", "collision", "goals", "io", "legibility", "shapes", "timing", "tune")
-        for p in sorted((PACKAGE / d).glob("*.py"))
-    ),
-    *(PACKAGE / "robot" / f for f in ("config.py", "model.py", "limits.py")),
-    PACKAGE / "robot" / "config_types.py",
-    PACKAGE / "robot" / "collision_config.py",
+CHECKED = [  # every module; the spec's schema joins when it is split
+    p for p in sorted(PACKAGE.rglob("*.py")) if p.relative_to(PACKAGE).parts[0] != "spec"
 ]
 MAX_MODULE_LINES = 300
 MAX_FUNCTION_LINES = 60

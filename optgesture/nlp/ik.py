@@ -34,7 +34,7 @@ class IKResult:
     iterations: int
 
 
-def solve_ik(
+def solve_ik(  # 8 parameters: the goals, a start, and the solver's four settings (defaults)
     robot: Robot,
     positions: np.ndarray,
     directions: np.ndarray | None,
@@ -69,54 +69,13 @@ def solve_ik(
     perr = np.zeros((M, n))
     aerr = np.zeros((M, n))
     total = 0
-    lo, hi = robot.lower, robot.upper
+    settings = _Settings(orientation_weight, damping, max_iterations, tolerance)
     for m in range(M):
         for e in range(n):
-            idx = robot.effector_joints[e]
-            fid = robot.effector_frame_ids[e]
-            axis = robot.approach_axes[e]
+            fid, axis = robot.effector_frame_ids[e], robot.approach_axes[e]
             target = R_wb @ positions[m, e] + p_wb
             want = None if directions is None else R_wb @ directions[m, e]
-            for _ in range(max_iterations):
-                total += 1
-                q = robot.q_from_angles(angles)
-                # computes the joint placements and updates data.oMf[fid] as well
-                J = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)[:, idx]
-                T = data.oMf[fid]
-                ep = target - T.translation
-                if want is None:
-                    err, Jr = ep, J[:3]
-                else:
-                    a = T.rotation @ axis
-                    eo = np.cross(a, want)
-                    if np.dot(a, want) < 0 and np.linalg.norm(eo) < 1e-6:
-                        eo = np.cross(
-                            a, np.array([1.0, 0.0, 0.0]) if abs(a[0]) < 0.9 else [0, 1, 0]
-                        )
-                    err = np.concatenate([ep, orientation_weight * eo])
-                    Jr = np.vstack([J[:3], orientation_weight * J[3:]])
-                if np.linalg.norm(err) < tolerance:
-                    break
-                H = Jr @ Jr.T + damping**2 * np.eye(Jr.shape[0])
-                step = Jr.T @ np.linalg.solve(H, err)
-                # joints at a limit that the step pushes outwards are frozen (an active set):
-                # clipping them instead slows convergence to a crawl
-                a_idx = angles[idx]
-                blocked = ((a_idx <= lo[idx] + 1e-12) & (step < 0)) | (
-                    (a_idx >= hi[idx] - 1e-12) & (step > 0)
-                )
-                if blocked.any():
-                    Jr = Jr * ~blocked
-                    H = Jr @ Jr.T + damping**2 * np.eye(Jr.shape[0])
-                    step = Jr.T @ np.linalg.solve(H, err)
-                big = np.abs(step).max()
-                if big > 0.3:
-                    step *= 0.3 / big
-                new = np.clip(angles[idx] + step, lo[idx], hi[idx])
-                moved = np.abs(new - angles[idx]).max()
-                angles[idx] = new
-                if moved < 1e-7:  # converged to a least-squares compromise (or at limits)
-                    break
+            total += _solve_arm(robot, data, e, target, want, angles, settings)
             pin.framesForwardKinematics(model, data, robot.q_from_angles(angles))
             T = data.oMf[fid]
             perr[m, e] = np.linalg.norm(target - T.translation)
@@ -125,3 +84,68 @@ def solve_ik(
                 aerr[m, e] = np.arccos(c)
         out[m] = angles
     return IKResult(out, perr, aerr, total)
+
+
+@dataclass(frozen=True)
+class _Settings:
+    """The damped least squares' settings (see :func:`solve_ik`)."""
+
+    orientation_weight: float
+    damping: float
+    max_iterations: int
+    tolerance: float
+
+
+def _solve_arm(  # 7 parameters: the arm, its goal, the angles it moves in place, the settings
+    robot: Robot,
+    data: pin.Data,
+    e: int,
+    target: np.ndarray,
+    want: np.ndarray | None,
+    angles: np.ndarray,
+    settings: _Settings,
+) -> int:
+    """Move arm ``e``'s joints in ``angles`` (in place) to its goal; the iterations taken."""
+    model, idx, fid = robot.model, robot.effector_joints[e], robot.effector_frame_ids[e]
+    axis, lo, hi = robot.approach_axes[e], robot.lower, robot.upper
+    damping = settings.damping
+    iterations = 0
+    for _ in range(settings.max_iterations):
+        iterations += 1
+        q = robot.q_from_angles(angles)
+        # computes the joint placements and updates data.oMf[fid] as well
+        J = pin.computeFrameJacobian(model, data, q, fid, pin.LOCAL_WORLD_ALIGNED)[:, idx]
+        T = data.oMf[fid]
+        ep = target - T.translation
+        if want is None:
+            err, Jr = ep, J[:3]
+        else:
+            a = T.rotation @ axis
+            eo = np.cross(a, want)
+            if np.dot(a, want) < 0 and np.linalg.norm(eo) < 1e-6:
+                eo = np.cross(a, np.array([1.0, 0.0, 0.0]) if abs(a[0]) < 0.9 else [0, 1, 0])
+            err = np.concatenate([ep, settings.orientation_weight * eo])
+            Jr = np.vstack([J[:3], settings.orientation_weight * J[3:]])
+        if np.linalg.norm(err) < settings.tolerance:
+            break
+        H = Jr @ Jr.T + damping**2 * np.eye(Jr.shape[0])
+        step = Jr.T @ np.linalg.solve(H, err)
+        # joints at a limit that the step pushes outwards are frozen (an active set):
+        # clipping them instead slows convergence to a crawl
+        a_idx = angles[idx]
+        blocked = ((a_idx <= lo[idx] + 1e-12) & (step < 0)) | (
+            (a_idx >= hi[idx] - 1e-12) & (step > 0)
+        )
+        if blocked.any():
+            Jr = Jr * ~blocked
+            H = Jr @ Jr.T + damping**2 * np.eye(Jr.shape[0])
+            step = Jr.T @ np.linalg.solve(H, err)
+        big = np.abs(step).max()
+        if big > 0.3:
+            step *= 0.3 / big
+        new = np.clip(angles[idx] + step, lo[idx], hi[idx])
+        moved = np.abs(new - angles[idx]).max()
+        angles[idx] = new
+        if moved < 1e-7:  # converged to a least-squares compromise (or at limits)
+            break
+    return iterations

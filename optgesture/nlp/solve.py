@@ -118,7 +118,7 @@ class Features:
 
 
 @timed("optimize")
-def optimize(
+def optimize(  # 78 lines: 26 of them its docstring (the body 52)
     robot: Robot,
     goals: GoalSet,
     settings: OptimizationSpec,

@@ -133,9 +133,9 @@ def _closer(
     return ("object", "centre", old, new)
 
 
-def _apply(
+def _apply(  # 8 parameters: the step and why, and the change it makes (section.key: old -> new)
     loaded: LoadedSpec, step: str, kind: str, why: str, section: str, key: str, old: Any, new: Any
-) -> tuple[LoadedSpec, dict[str, Any]]:  # 8 parameters: the step, and the change it makes
+) -> tuple[LoadedSpec, dict[str, Any]]:
     """The spec with ``section.key = new``, and the step's record."""
     s = loaded.spec
     part = getattr(s, section).model_copy(update={key: new})

@@ -91,24 +91,7 @@ def finish(
             scene.speech,
             s.timing.stroke_budget,
         )
-    metrics: Metrics = dict(report.metrics)
-    metrics.update({f"{k}_s": v for k, v in plan.phases.items()})
-    metrics.update(
-        comfort_metrics(
-            timed.velocities,
-            timed.accelerations,
-            robot.velocity_limits,
-            robot.acceleration_limits,
-            terms.comfort,
-        )
-    )
-    view = scene.view
-    if view is not None:
-        metrics.update(
-            viewpoint_score=view.score, viewpoint_area=view.area, viewpoint_distinct=view.distinct
-        )
-        if isinstance(view, Typical):  # a stroke technique's view: the shape it reads nearest
-            metrics["viewpoint_nearest"] = view.nearest
+    metrics = _phase_figures(scene, terms, timed, report, plan.phases)
     checks = list(report.checks) + timing_checks(s.timing, plan, target_times, timed)
     if s.verify.collisions != "off":
         with stage("collisions"):  # unless solve_with_retries checked this trajectory already
@@ -133,6 +116,32 @@ def finish(
         scene.audience,
         plan,
     )
+
+
+def _phase_figures(
+    scene: Scene, terms: Terms, timed: TimedPath, report: Report, phases: dict[str, float]
+) -> Metrics:
+    """The report's figures, with the phases' durations, the comfort shares and the view's."""
+    robot = scene.robot
+    metrics: Metrics = dict(report.metrics)
+    metrics.update({f"{k}_s": v for k, v in phases.items()})
+    metrics.update(
+        comfort_metrics(
+            timed.velocities,
+            timed.accelerations,
+            robot.velocity_limits,
+            robot.acceleration_limits,
+            terms.comfort,
+        )
+    )
+    view = scene.view
+    if view is not None:
+        metrics.update(
+            viewpoint_score=view.score, viewpoint_area=view.area, viewpoint_distinct=view.distinct
+        )
+        if isinstance(view, Typical):  # a stroke technique's view: the shape it reads nearest
+            metrics["viewpoint_nearest"] = view.nearest
+    return metrics
 
 
 def _figures(

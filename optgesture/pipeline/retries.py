@@ -67,16 +67,10 @@ def solve_with_retries(
 ) -> tuple[JointPath, TimedPath, Report, Collisions | None]:
     """Optimize, retime, verify; re-solve while what failed between knots can be tightened.
 
-    The optimizer constrains the knots; the path between them (a C2 cubic through the knots)
-    can swing a little further. When the dense verification finds the hands too close, or a
-    joint past its limit, between knots, the NLP is re-solved from the previous solution with
-    the matching margin widened (a parameter or a bound: the same NLP, no rebuild): the
-    separation margin doubled, the limit margin grown by twice the overshoot. The third
-    attempt also constrains the separation half-way between knots. A free target missed after
-    the collision avoidance moved the knots (and no collision found) is re-solved with the
-    convex proxies' distance a third (at least ``MIN_COLLISION_DISTANCE``): the proxies are
-    hulls around the meshes, which the verification checks. Every attempt is recorded
-    in ``path.stats.attempts``.
+    See the module's docstring; :func:`_widened` says what each failure widens: the
+    separation margin doubled, the limit margin grown by twice the overshoot, the convex
+    proxies' distance a third (at least ``MIN_COLLISION_DISTANCE``); the third attempt also
+    keeps the hands apart half-way between knots.
 
     Args:
         problem: what to solve.

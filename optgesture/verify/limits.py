@@ -102,17 +102,20 @@ def limit_checks(robot: Robot, trajectory: Sampled, min_rate: float = MIN_RATE) 
     checks.append(
         ratio_check(CheckName.ACCELERATION_LIMITS, A, robot.acceleration_limits, names, "rad/s^2")
     )
+    checks.append(consistency_check(robot, dt, Q, V))
+    return checks
+
+
+def consistency_check(robot: Robot, dt: np.ndarray, Q: np.ndarray, V: np.ndarray) -> Check:
+    """``consistency``: the positions integrate the velocities (finite differences, [rad/s])."""
     mid_v = 0.5 * (V[1:] + V[:-1])
     fd = np.diff(Q, axis=0) / dt[:, None]
     incons = float(np.abs(fd - mid_v).max()) if fd.size else 0.0
     vscale = float(robot.velocity_limits.max())
-    checks.append(
-        Check(
-            CheckName.CONSISTENCY,
-            incons <= CONSISTENCY * vscale,
-            incons,
-            CONSISTENCY * vscale,
-            f"finite-difference velocity differs by at most {incons:.3g} rad/s",
-        )
+    return Check(
+        CheckName.CONSISTENCY,
+        incons <= CONSISTENCY * vscale,
+        incons,
+        CONSISTENCY * vscale,
+        f"finite-difference velocity differs by at most {incons:.3g} rad/s",
     )
-    return checks

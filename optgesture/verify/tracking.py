@@ -17,7 +17,7 @@ import pinocchio as pin
 from optgesture.goals.goalset import GoalSet
 from optgesture.robot.model import Robot
 from optgesture.verify.names import CheckName
-from optgesture.verify.report import Check
+from optgesture.verify.report import Check, Metrics
 
 
 @dataclass(frozen=True)
@@ -139,7 +139,7 @@ def target_errors(
 
 def tracking_checks(
     targets: list[dict[str, Any]], allowance: np.ndarray, tol: Tolerances
-) -> tuple[list[Check], dict[str, float]]:
+) -> tuple[list[Check], Metrics]:
     """``position_tracking`` and (with a tolerance) ``orientation_tracking``, and figures."""
     n = allowance.shape[1]
     pe = np.array([t["position_error_mm"] for t in targets])
@@ -187,7 +187,7 @@ def tracking_checks(
                 f"{len(targets)} targets over {tol.orientation_deg:g} deg",
             )
         )
-    figures = {
+    figures: Metrics = {
         "position_error_max_mm": float(pe.max()),
         "position_error_mean_mm": float(pe.mean()),
         "position_error_max_free_mm": float(free_max),

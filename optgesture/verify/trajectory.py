@@ -63,9 +63,7 @@ def verify(
         for x in (trajectory.positions, trajectory.velocities, trajectory.accelerations)
     )
     spline = CubicHermiteSpline(T, Q, V, axis=0)
-    rate = tolerances.rate
-    sample_count(T[-1] - T[0], rate, "the trajectory's duration x verify.rate")  # fits in memory
-    dense_t = np.linspace(T[0], T[-1], max(2, int(np.ceil((T[-1] - T[0]) * rate)) + 1))
+    dense_t = dense_times(T, tolerances.rate)
     dense_q = spline(dense_t)
     # torques on the trajectory's samples and the dense ones between (their velocities and
     # accelerations as resample() takes them): the peak may be at either
@@ -85,16 +83,28 @@ def verify(
     duration = float(T[-1] - T[0])
     if tolerances.requested_duration is not None:
         checks.append(duration_check(duration, tolerances.requested_duration))
+    dmin = float(dmin) if robot.n_effectors > 1 else float("nan")
+    return Report(tuple(checks), tuple(targets), _metrics(checks, duration, figures, dmin))
+
+
+def _metrics(checks: list[Check], duration: float, figures: Metrics, dmin: float) -> Metrics:
+    """The report's figures: duration [s], tracking, closest hands [m], peak limit shares."""
     share = {c.name: c.value for c in checks}
-    metrics: Metrics = {
+    return {
         "duration_s": duration,
         **figures,
-        "min_effector_distance_m": float(dmin) if robot.n_effectors > 1 else float("nan"),
+        "min_effector_distance_m": dmin,
         "peak_velocity_ratio": float(share[CheckName.VELOCITY_LIMITS]),
         "peak_acceleration_ratio": float(share[CheckName.ACCELERATION_LIMITS]),
         "peak_effort_ratio": float(share[CheckName.EFFORT]),
     }
-    return Report(tuple(checks), tuple(targets), metrics)
+
+
+def dense_times(times: np.ndarray, rate: float) -> np.ndarray:
+    """Uniform times over the trajectory's span at ``rate`` [Hz] (its count checked first)."""
+    T = times
+    sample_count(T[-1] - T[0], rate, "the trajectory's duration x verify.rate")  # fits in memory
+    return np.linspace(T[0], T[-1], max(2, int(np.ceil((T[-1] - T[0]) * rate)) + 1))
 
 
 def duration_check(duration: float, requested: float) -> Check:
