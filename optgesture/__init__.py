@@ -17,7 +17,7 @@ import importlib
 import logging
 from typing import TYPE_CHECKING, Any
 
-__version__ = "0.1.0"
+from optgesture.version import __version__
 
 # the library only logs: what is shown, and where, is the application's choice (the CLI's)
 logging.getLogger(__name__).addHandler(logging.NullHandler())

@@ -17,7 +17,17 @@ PACKAGE = Path(__file__).resolve().parents[1] / "optgesture"
 #: Each room (a subpackage or a root module of optgesture) on its floor, lowest first.
 FLOORS: dict[str, int] = {
     **dict.fromkeys(
-        ("errors", "stopwatch", "lifeline", "cache", "atomic", "readonly", "assignments"), 0
+        (
+            "errors",
+            "stopwatch",
+            "lifeline",
+            "cache",
+            "atomic",
+            "readonly",
+            "assignments",
+            "version",
+        ),
+        0,
     ),
     "spec": 1,
     **dict.fromkeys(("robot", "shapes"), 2),
@@ -35,7 +45,7 @@ FLOORS: dict[str, int] = {
 def module_name(path: Path) -> str:
     """``optgesture.a.b`` of a file (a package's ``__init__`` is the package)."""
     parts = list(path.relative_to(PACKAGE.parent).with_suffix("").parts)
-    return ".".join(parts[:-1] if parts[-1] == "__init__" and len(parts) > 2 else parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
 
 
 def room(module: str) -> str:

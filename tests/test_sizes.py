@@ -1,7 +1,8 @@
 """Module and function sizes (issue 18): no module over 300 lines; no function over 60 lines
 or with more than 7 parameters without a reason written beside its signature.
 
-Checked on every module but the spec's (its schema is one 565-line module today). A reason is a comment on the ``def`` line (``def f(  # 9 parameters: ...``).
+Checked on every module but the spec's (its schema is one 565-line module today). A reason
+is a comment on the ``def`` line (``def f(  # 9 parameters: ...``).
 """
 
 import ast

@@ -16,10 +16,10 @@ from typing import Annotated
 
 import typer
 
-from optgesture import __version__
 from optgesture.cli import common
 from optgesture.cli.common import EXIT_BAD_INPUT, app
 from optgesture.errors import SpecError
+from optgesture.version import __version__
 
 __all__ = ["app", "main"]
 

@@ -12,7 +12,6 @@ from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
-from optgesture import __version__
 from optgesture.atomic import write_atomic
 from optgesture.io.document import clean, run_block, solver_block
 from optgesture.io.integrity import content_hash
@@ -20,6 +19,7 @@ from optgesture.io.provenance import robot_block
 from optgesture.io.trajectory import FORMAT, VERSION, dumps
 from optgesture.pipeline.result import Result
 from optgesture.timing.fit import summary
+from optgesture.version import __version__
 
 
 def to_dict(result: Result, path: str | Path | None = None) -> dict[str, Any]:
