@@ -12,8 +12,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from optgesture import atomic
 from optgesture.batch import DaskBackend, InProcess, LocalPool, collect, make_job, read_index
-from optgesture.batch.runner import ROW_FILE, check_writable, run_batch
+from optgesture.batch.outputs import ROW_FILE
+from optgesture.batch.runner import check_writable, run_batch
 from optgesture.batch.worker import Outcome, run_job
 from optgesture.errors import (
     FolderLockedError,
@@ -22,7 +24,6 @@ from optgesture.errors import (
     OutputWriteError,
     SchedulerError,
 )
-from optgesture.io import atomic
 from optgesture.io.lock import FolderLock
 from optgesture.io.trajectory import read_trajectory
 from optgesture.pipeline import solve

@@ -8,8 +8,8 @@ import yaml
 
 import optgesture
 from optgesture.errors import SolveError, UnreachableTargetsError
-from optgesture.io.trajectory import to_dict
 from optgesture.pipeline.degrade import Body, classify, next_step, with_steps
+from optgesture.pipeline.document import to_dict
 from optgesture.robot.config import ROBOTS_DIR
 from optgesture.spec import spec_from_dict
 from optgesture.verify import CheckName

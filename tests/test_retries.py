@@ -6,7 +6,7 @@ Through :func:`optgesture.solve`: the retries are the pipeline's, not a function
 import numpy as np
 
 import optgesture
-from optgesture.io.trajectory import to_dict
+from optgesture.pipeline.document import to_dict
 from optgesture.spec import spec_from_dict
 
 from .utils import baseline_problem

@@ -36,7 +36,7 @@ Format ``optgesture.trajectory`` version 2, one JSON object:
   or null without a budget) and ``steps``: the fitting steps taken over the stroke budget
   before any degradation (:mod:`optgesture.timing.fit`: lever, key, before, after, bound,
   stroke_before, stroke_after, budget, why); files written before it have none (read back
-  by :func:`optgesture.timing.fit.steps_from`)
+  by :func:`optgesture.timing.fit_step.steps_from`)
 - ``degradation``: the steps taken when the shape could not be traced as given (step,
   failure, why, key, from, to); ``spec`` is then the degraded spec (and fitted)
 - ``verification``: ``passed``, ``checks`` (name, passed, value, limit, detail), ``targets``
@@ -54,8 +54,6 @@ Version 1 files (absolute paths into the writer's install, no hashes) are read a
 from __future__ import annotations
 
 import json
-import math
-from dataclasses import asdict
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
@@ -63,14 +61,12 @@ import numpy as np
 import orjson
 
 from optgesture.errors import TrajectoryFormatError
-from optgesture.io.atomic import write_atomic
 from optgesture.io.files import read_text
-from optgesture.io.integrity import content_hash
 from optgesture.io.migrate import migrate
-from optgesture.io.provenance import FILE_KEY, robot_block
+from optgesture.io.provenance import FILE_KEY
 
 if TYPE_CHECKING:
-    from optgesture.pipeline.result import Result
+    pass
 
 FORMAT = "optgesture.trajectory"
 VERSION = 2
@@ -78,179 +74,12 @@ REQUIRED = ("joint_names", "times", "positions", "velocities", "accelerations", 
 ARRAYS = ("positions", "velocities", "accelerations")
 
 
-def _clean(x: Any) -> Any:
-    """JSON-ready copy: arrays to lists, numpy scalars to Python, NaN/inf to None."""
-    if isinstance(x, dict):
-        return {str(k): _clean(v) for k, v in x.items()}
-    if isinstance(x, list | tuple):
-        return [_clean(v) for v in x]
-    if isinstance(x, np.ndarray):
-        if x.dtype.kind == "f" and np.isfinite(x).all():
-            return x.tolist()  # Python floats already: no per-element pass (2 MB files)
-        return _clean(x.tolist())
-    if isinstance(x, np.bool_ | bool):
-        return bool(x)
-    if isinstance(x, np.integer):
-        return int(x)
-    if isinstance(x, float | np.floating):
-        v = float(x)
-        return v if math.isfinite(v) else None
-    return x
-
-
-def to_dict(result: Result, path: str | Path | None = None) -> dict[str, Any]:
-    """The trajectory document of a result.
-
-    Args:
-        result: the solve's result.
-        path: the file the document is written to: a user robot config is named relative
-            to its folder; None names it by its absolute path only.
-
-    """
-    from optgesture import __version__
-
-    r, g, tm = result.robot, result.goals, result.timed
-    times = result.target_times
-    drawing = result.samples.drawn(g.indices)
-    effectors = []
-    for e, ee in enumerate(r.config.end_effectors):
-        targets = [
-            {
-                "tuple": m,
-                "sample": int(g.indices[m, e]),
-                "position": g.positions[m, e],
-                "normal": g.normals[m, e],
-                "rotation": g.rotations[m, e],
-                "time": float(times[m]),
-                "drawing": bool(drawing[m, e]),
-            }
-            for m in range(g.n_tuples)
-        ]
-        effectors.append(
-            {
-                "name": ee.name,
-                "frame": ee.tool_frame,
-                "approach_axis": ee.approach_axis,
-                "joints": list(ee.joints),
-                "controller": ee.controller or ee.name,
-                "action": ee.action or f"/{ee.controller or ee.name}/follow_joint_trajectory",
-                "targets": targets,
-            }
-        )
-    st = result.path.stats.to_dict()
-    run_keys = (
-        "solve_time",
-        "build_time",
-        "warm_start_time",
-        "total_solve_time",
-        "solver_built",
-        "discarded_solve_time",
-    )
-    doc = {
-        "format": FORMAT,
-        "version": VERSION,
-        "name": result.loaded.name,
-        "verified": result.verified,
-        "generator": f"optgesture {__version__}",
-        "robot": robot_block(r, path),
-        "joint_names": list(r.joint_names),
-        "continuous": r.continuous,
-        "times": tm.times,
-        "positions": tm.positions,
-        "velocities": tm.velocities,
-        "accelerations": tm.accelerations,
-        "end_effectors": effectors,
-        "object": {
-            "source": result.obj.source,
-            "size": result.obj.size,
-            "T_base_object": result.obj.T_base_object,
-            "T_object_file": result.obj.T_object_file,
-            "depiction": result.samples.depiction or None,
-        },
-        "spec": result.loaded.spec.model_dump(mode="json"),
-        "solver": {
-            k: v
-            if k != "attempts"
-            else [{a: b for a, b in att.items() if a not in run_keys} for att in v]
-            for k, v in st.items()
-            if k not in run_keys
-        },
-        "timing": {
-            "duration": tm.duration,
-            "minimal_duration": tm.minimal_duration,
-            "requested_duration": tm.requested_duration,
-            "duration_feasible": tm.duration_feasible,
-            "limit_scale": tm.limit_scale,
-            "rate": result.loaded.spec.timing.rate,
-            **_schedule(result),
-        },
-        "audience": _audience(result),
-        "fit": fit_block(result),
-        "degradation": list(getattr(result, "degradation", [])),
-        "verification": {
-            "passed": result.report.passed,
-            "checks": [asdict(c) for c in result.report.checks],
-            "targets": list(result.report.targets),
-            "metrics": result.report.metrics,
-        },
-        "run": {k: st[k] for k in run_keys if k in st},
-    }
-    doc = _clean(doc)
-    doc["verification"]["content_hash"] = content_hash(doc)
-    return doc
-
-
-def _schedule(result: Result) -> dict[str, Any]:
-    """Phases, sync points and speech of the timing block (empty without a schedule)."""
-    plan = getattr(result, "schedule", None)
-    if plan is None:
-        return {}
-    out: dict[str, Any] = {
-        "phases": dict(plan.phases),
-        "stroke": list(plan.stroke),
-        "sync_points": dict(plan.sync_points),
-        "stroke_budget": plan.budget,
-    }
-    if plan.speech is not None:
-        out["speech"] = {
-            "start": plan.speech_start,
-            "keyword": plan.speech.words[plan.speech.keyword].text,
-            "keyword_index": plan.speech.keyword,
-            "estimated": plan.speech.estimated,
-            "words": plan.words(),
-        }
-    return out
-
-
-def fit_block(result: Result) -> dict[str, Any]:
-    """The fitting block: its one-line summary and its steps."""
-    from optgesture.timing.fit import summary
-
-    steps = tuple(getattr(result, "fit", ()))
-    return {
-        "summary": summary(steps, getattr(result, "schedule", None)),
-        "steps": [st.to_dict() for st in steps],
-    }
-
-
-def _audience(result: Result) -> dict[str, Any]:
-    """The viewers (eye positions in the base frame [m], weights) and how they combine."""
-    aud = getattr(result, "audience", None)
-    if aud is None:
-        return {}
-    return {
-        "combine": aud.combine,
-        "viewers": [{"position": v.eye, "weight": v.weight} for v in aud.viewers],
-        "view_direction": aud.direction,
-    }
-
-
 def _rows(values: list) -> str:
     """A sampled array as JSON, one sample per line.
 
     orjson writes the shortest text that reads back to the same float, as the json module
     does, 13x faster (3 ms against 32 ms for 2200 x 14 numbers). The values are
-    :func:`_clean` (no NaN: orjson would write null where json refuses).
+    (:func:`optgesture.io.document.clean`: no NaN: orjson would write null where json refuses).
     """
     text = orjson.dumps(values).decode()
     if text.startswith("[["):  # (T, nv): a line per row
@@ -258,25 +87,18 @@ def _rows(values: list) -> str:
     return text
 
 
-def to_dict_text(result: Result, path: str | Path | None = None) -> str:
-    """The trajectory document of a result, as the text of a trajectory file.
+def dumps(doc: dict[str, Any]) -> str:
+    """A trajectory document (JSON-ready) as the text of a trajectory file.
 
     Indented one space per level, except the sampled arrays (``times``, ``positions``,
-    ``velocities``, ``accelerations``): one sample per line, without spaces. ``path`` as
-    :func:`to_dict` takes it.
+    ``velocities``, ``accelerations``): one sample per line, without spaces.
     """
-    doc = to_dict(result, path)
     sampled = ("times", *ARRAYS)
     marks = {k: f"@@optgesture-{k}@@" for k in sampled}
     text = json.dumps({k: marks.get(k, v) for k, v in doc.items()}, indent=1, allow_nan=False)
     for k in sampled:
         text = text.replace(json.dumps(marks[k]), _rows(doc[k]), 1)
     return text + "\n"
-
-
-def write_trajectory(result: Result, path: str | Path) -> Path:
-    """Write a result's trajectory file atomically (temp file in the same folder, rename)."""
-    return write_atomic(path, to_dict_text(result, path))
 
 
 def read_trajectory(path: str | Path) -> dict[str, Any]:
