@@ -36,6 +36,10 @@ def test_human_within_the_comfort_limits_optimal_at_the_limits(box):
     assert (cv, ca) < (1.0, 1.0)
     assert _peak(human.velocities, rv) <= cv + 1e-6
     assert _peak(human.accelerations, ra) <= ca + 1e-6
+    slow = box.loaded.spec.timing.comfort.model_copy(update={"velocity": 0.05})
+    crawl = _retimed(box, profile="human", comfort=slow)  # the velocity bounds it now
+    assert _peak(crawl.velocities, rv) == pytest.approx(0.05, rel=1e-3)
+    assert crawl.duration > human.duration
     optimal = _retimed(box, profile="optimal")
     peaks = _peak(optimal.velocities, rv), _peak(optimal.accelerations, ra)
     assert max(peaks) == pytest.approx(1.0, abs=1e-3)  # one of them at its limit
