@@ -13,10 +13,10 @@ light commands do not load CasADi, Pinocchio or trimesh until a solve needs them
 
 from __future__ import annotations
 
-import importlib
 import logging
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
+from optgesture.lazy import lazy_names
 from optgesture.version import __version__
 
 # the library only logs: what is shown, and where, is the application's choice (the CLI's)
@@ -129,15 +129,4 @@ if TYPE_CHECKING:
     )
 
 
-def __getattr__(name: str) -> Any:
-    """Import a public name on first access."""
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module 'optgesture' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return __all__
+__getattr__, __dir__ = lazy_names(__name__, _EXPORTS, __all__)

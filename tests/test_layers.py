@@ -26,6 +26,7 @@ FLOORS: dict[str, int] = {
             "readonly",
             "assignments",
             "version",
+            "lazy",
         ),
         0,
     ),

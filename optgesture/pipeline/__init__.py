@@ -18,8 +18,9 @@ it. The names below are imported on first use.
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from optgesture.lazy import lazy_names
 
 _EXPORTS = {
     "Result": "optgesture.pipeline.result",
@@ -53,15 +54,4 @@ if TYPE_CHECKING:
     from optgesture.pipeline.solve import solve
 
 
-def __getattr__(name: str) -> Any:
-    """Import a public name on first access."""
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module 'optgesture.pipeline' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return __all__
+__getattr__, __dir__ = lazy_names(__name__, _EXPORTS, __all__)

@@ -16,8 +16,9 @@ nor Coal: the file readers use them).
 
 from __future__ import annotations
 
-import importlib
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
+
+from optgesture.lazy import lazy_names
 
 _EXPORTS = {
     "LIMIT_RTOL": "optgesture.verify.limits",
@@ -54,15 +55,4 @@ if TYPE_CHECKING:
     from optgesture.verify.trajectory import verify
 
 
-def __getattr__(name: str) -> Any:
-    """Import a public name on first access."""
-    module = _EXPORTS.get(name)
-    if module is None:
-        raise AttributeError(f"module 'optgesture.verify' has no attribute {name!r}")
-    value = getattr(importlib.import_module(module), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return __all__
+__getattr__, __dir__ = lazy_names(__name__, _EXPORTS, __all__)
