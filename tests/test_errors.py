@@ -66,7 +66,7 @@ def test_library_messages_show_a_shared_structure_cut():
     import trimesh
 
     from optgesture.errors import OptGestureError
-    from optgesture.goals.tuples import _check_manual_tuples
+    from optgesture.goals.build import _check_manual_tuples
     from optgesture.shapes import make_primitive, normalize
 
     calls = [
