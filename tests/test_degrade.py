@@ -233,6 +233,9 @@ def test_fewer_points_halves_to_a_multiple_of_the_hands_not_below_min_points():
         assert [t[3] for t in taken if t[0] == "fewer_points"] == want  # 18 // 2 = 9: 8
     taken = _steps("budget", _spec(sampling={"n": 32}, degradation={"min_points": 12}))
     assert [t[3] for t in taken if t[0] == "fewer_points"] == [16, 12]
+    # three hands: min_points 8 is not a multiple of 3; the floor is 9 (it was 30 -> 15 -> 8)
+    taken = _steps("budget", _spec(sampling={"n": 30}), n=3)
+    assert [t[3] for t in taken if t[0] == "fewer_points"] == [15, 9]
 
 
 def test_a_mesh_is_simplified_before_it_is_shrunk():

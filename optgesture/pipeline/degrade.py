@@ -73,7 +73,8 @@ def next_step(
         change: tuple[str, str, Any, Any] | None = None
         if step == "fewer_points" and s.object.keyframes is None:
             n = s.sampling.n
-            half = max(d.min_points, (n // 2) // n_effectors * n_effectors)
+            least = -(-d.min_points // n_effectors) * n_effectors  # a multiple of the hands too
+            half = max(least, (n // 2) // n_effectors * n_effectors)
             if n_effectors <= half < n:
                 change = ("sampling", "n", n, half)
         elif step == "simplify" and s.object.mesh is not None and s.object.simplify in SIMPLER:

@@ -10,6 +10,9 @@ from optgesture.robot.model import Robot
 from optgesture.verify.names import CheckName
 from optgesture.verify.report import Check, Metrics
 
+#: What the collision check's ``level`` judges, as its detail names it.
+GEOMETRY = {"mesh": "meshes", "hull": "hulls"}
+
 
 def verify_collisions(
     robot: Robot, times: np.ndarray, positions: np.ndarray, level: str, rate: float = 100.0
@@ -41,7 +44,7 @@ def verify_collisions(
         metrics["hull_penetrations"] = float(len(rep.hull_penetrations))
     if rep.passed:
         closest = min(rep.minima.values(), key=lambda m: m.distance, default=None)
-        detail = f"no penetration on {level}es at >= {rep.rate:.0f} Hz" + (
+        detail = f"no penetration on {GEOMETRY[level]} at >= {rep.rate:.0f} Hz" + (
             f"; closest {1e3 * closest.distance:.1f} mm ({closest.pair[0]}, {closest.pair[1]})"
             f" at t = {closest.time:.2f} s"
             if closest
@@ -50,7 +53,7 @@ def verify_collisions(
     else:
         worst = min(rep.penetrations, key=lambda i: i.distance)
         detail = (
-            f"{len(rep.penetrations)} penetrating pair interval(s) on {level}es; deepest "
+            f"{len(rep.penetrations)} penetrating pair interval(s) on {GEOMETRY[level]}; deepest "
             f"{worst.pair[0]} / {worst.pair[1]} ({worst.group}) from {worst.start:.2f} to "
             f"{worst.end:.2f} s"
         )
