@@ -63,7 +63,7 @@ from optgesture.errors import OptGestureError  # noqa: E402
 from optgesture.front.say import choose, gesture_spec  # noqa: E402
 from optgesture.robot.model import load_robot  # noqa: E402
 from optgesture.spec import spec_from_dict  # noqa: E402
-from optgesture.spec.schema import TimingSpec  # noqa: E402
+from optgesture.spec.timing import TimingSpec  # noqa: E402
 
 QUICK = ("pr2_ball", "pr2_box_outline", "pr2_torus")
 SAY = "This is a ball, round and smooth."

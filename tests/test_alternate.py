@@ -7,7 +7,7 @@ import pytest
 
 from optgesture.depiction import ASSIGNMENTS, trace
 from optgesture.depiction.assign import together
-from optgesture.spec.schema import DepictionSpec
+from optgesture.spec.object import DepictionSpec
 from tests.test_trace import SEPARATION, _closest, _mesh, _scene
 
 NAO_SEPARATION = 0.07  # [m] NAO's 0.04 m minimum plus the 0.03 m margin

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from optgesture.robot.config import ComfortConfig
-from optgesture.spec.schema import TimingSpec
+from optgesture.spec.timing import TimingSpec
 from optgesture.timing.comfort import comfort_metrics, comfort_of
 
 

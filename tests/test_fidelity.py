@@ -4,7 +4,7 @@ import numpy as np
 
 from optgesture.legibility.fidelity import fidelity
 from optgesture.legibility.viewers import make_audience
-from optgesture.spec.schema import AudienceSpec
+from optgesture.spec.audience import AudienceSpec
 
 TARGET = np.array([0.6, 0.0, 0.8])
 

@@ -7,7 +7,7 @@ import optgesture
 from optgesture.legibility.cost import image_term, projectors
 from optgesture.legibility.viewers import make_audience
 from optgesture.spec import spec_from_dict
-from optgesture.spec.schema import AudienceSpec
+from optgesture.spec.audience import AudienceSpec
 
 from .utils import baseline_problem
 

@@ -9,7 +9,7 @@ from optgesture.goals.goalset import GoalSet
 from optgesture.nlp.ik import solve_ik
 from optgesture.nlp.solve import Features, optimize
 from optgesture.nlp.structure import knot_map
-from optgesture.spec.schema import OptimizationSpec
+from optgesture.spec.optimization import OptimizationSpec
 
 from .utils import rotation_angle
 

@@ -19,8 +19,8 @@ from optgesture.legibility.viewers import make_audience
 from optgesture.pipeline.objects import place_object, resolve_robot
 from optgesture.shapes import PRIMITIVES, make_primitive, normalize
 from optgesture.spec import load_spec, spec_from_dict
+from optgesture.spec.audience import AudienceSpec
 from optgesture.spec.load import read_yaml
-from optgesture.spec.schema import AudienceSpec
 from tests.utils import DATA, PROBLEMS
 
 CENTRE = np.array([0.6, 0.0, 0.79])

@@ -16,7 +16,17 @@ PACKAGE = ROOT / "optgesture"
 CHECKED = [
     *(
         p
-        for d in ("batch", "collision", "goals", "io", "legibility", "shapes", "timing", "tune")
+        for d in (
+            "batch",
+            "collision",
+            "goals",
+            "io",
+            "legibility",
+            "shapes",
+            "spec",
+            "timing",
+            "tune",
+        )
         for p in sorted((PACKAGE / d).glob("*.py"))
     ),
     *(PACKAGE / "robot" / f for f in ("config.py", "model.py", "limits.py")),

@@ -19,15 +19,10 @@ from optgesture.spec import (
     spec_from_yaml,
 )
 from optgesture.spec.load import key_path
-from optgesture.spec.schema import (
-    GoalsSpec,
-    ObjectSpec,
-    OptimizationSpec,
-    SamplingSpec,
-    TimingSpec,
-    VerifySpec,
-    WeightsSpec,
-)
+from optgesture.spec.object import ObjectSpec, SamplingSpec
+from optgesture.spec.optimization import GoalsSpec, OptimizationSpec, WeightsSpec
+from optgesture.spec.timing import TimingSpec
+from optgesture.spec.verify import VerifySpec
 from tests.utils import PROBLEMS, write_yaml
 
 SPHERE = {"object": {"primitive": "sphere"}}

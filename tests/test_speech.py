@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from optgesture.errors import SpecError
-from optgesture.spec.schema import TimingSpec
+from optgesture.spec.timing import TimingSpec
 from optgesture.timing.speech import COMMA_PAUSE, STOP_PAUSE, estimate, speech_from_spec
 
 TEXT = "This is a ball, and it is round."

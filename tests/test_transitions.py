@@ -178,7 +178,7 @@ def test_a_guide_for_other_phase_knots_is_refused():
     from optgesture.goals.goalset import GoalSet
     from optgesture.nlp.solve import Features, optimize
     from optgesture.robot.model import load_robot
-    from optgesture.spec.schema import OptimizationSpec
+    from optgesture.spec.optimization import OptimizationSpec
 
     robot = load_robot("pr2")
     M = 2

@@ -5,7 +5,7 @@ import pytest
 
 from optgesture.errors import SpecError
 from optgesture.legibility.viewers import camera, make_audience
-from optgesture.spec.schema import AudienceSpec
+from optgesture.spec.audience import AudienceSpec
 
 TARGET = np.array([0.6, 0.0, 0.8])
 

@@ -29,7 +29,7 @@ from optgesture.nlp.bounds import Row
 from optgesture.nlp.solve import Features, JointPath, optimize
 from optgesture.nlp.stats import Avoidance, SolveStats
 from optgesture.robot.model import Robot
-from optgesture.spec.schema import OptimizationSpec
+from optgesture.spec.optimization import OptimizationSpec
 
 log = logging.getLogger(__name__)
 

@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from optgesture.robot.model import Robot
-from optgesture.spec.schema import OptimizationSpec
+from optgesture.spec.optimization import OptimizationSpec
 
 #: linear constraint slots per knot segment for the linearized collision distances
 COLLISION_SLOTS = 4

@@ -22,7 +22,7 @@ from optgesture.nlp.avoid import avoid_collisions
 from optgesture.nlp.solve import Features, JointPath, knot_layout, optimize
 from optgesture.nlp.stats import ArmSolve
 from optgesture.robot.model import Robot
-from optgesture.spec.schema import OptimizationSpec
+from optgesture.spec.optimization import OptimizationSpec
 
 
 def plan_sequential(

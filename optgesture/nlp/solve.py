@@ -30,7 +30,7 @@ from optgesture.nlp.stats import SolveStats
 from optgesture.nlp.structure import Structure, knot_map
 from optgesture.nlp.transitions import PhaseGuide
 from optgesture.robot.model import Robot
-from optgesture.spec.schema import OptimizationSpec
+from optgesture.spec.optimization import OptimizationSpec
 from optgesture.stopwatch import timed
 
 log = logging.getLogger(__name__)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import numpy as np
 
 from optgesture.robot.config import ComfortConfig
-from optgesture.spec.schema import TimingSpec
+from optgesture.spec.timing import TimingSpec
 
 
 def comfort_of(timing: TimingSpec, robot: ComfortConfig) -> tuple[float, float]:

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from typing import Any, cast
 
 from optgesture.spec import LoadedSpec
-from optgesture.spec.schema import ComfortSpec
+from optgesture.spec.timing import ComfortSpec
 from optgesture.timing.fit_step import Bound, FitStep
 
 log = logging.getLogger(__name__)
