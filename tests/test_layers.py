@@ -99,3 +99,55 @@ def test_no_cycles():
         if m not in seen:
             visit(m, [m])
     assert not cycles, "import cycles: " + "; ".join(" -> ".join(c) for c in cycles[:5])
+
+
+def hidden_imports(source: str) -> list[str]:
+    """The optgesture imports inside functions of a module's source that say no reason.
+
+    A reason is a comment on the import's lines, or on the lines of the block of imports and
+    comments just above it (``# here for start-up time: ...``, an optional extra's guard).
+    """
+    lines = source.splitlines()
+    out = []
+    for f in ast.walk(ast.parse(source)):
+        if not isinstance(f, ast.FunctionDef | ast.AsyncFunctionDef):
+            continue
+        for n in ast.walk(f):
+            if isinstance(n, ast.ImportFrom):
+                names = [n.module or ""]
+            elif isinstance(n, ast.Import):
+                names = [a.name for a in n.names]
+            else:
+                continue
+            if not any(m.split(".")[0] == "optgesture" for m in names):
+                continue
+            block = lines[n.lineno - 1 : n.end_lineno]
+            above = n.lineno - 2
+            while above >= 0 and lines[above].lstrip().startswith(("from ", "import ", "#")):
+                block.append(lines[above])
+                above -= 1
+            if not any("#" in line for line in block):
+                out.append(f"{f.name}: {lines[n.lineno - 1].strip()}")
+    return out
+
+
+@pytest.mark.parametrize(
+    "path",
+    sorted(p for p in PACKAGE.rglob("*.py") if "cli" not in p.relative_to(PACKAGE).parts),
+    ids=lambda p: str(p.relative_to(PACKAGE)),
+)
+def test_imports_inside_functions_say_why(path):
+    """Outside cli/ (whose verbs import lazily by design), an import of optgesture inside a
+    function is there for start-up time or an optional extra, and a comment says which."""
+    assert hidden_imports(path.read_text(encoding="utf-8")) == []
+
+
+def test_the_hidden_import_check_finds_them():
+    bare = "def f():\n    from optgesture.shapes import PRIMITIVES\n"
+    assert hidden_imports(bare) == ["f: from optgesture.shapes import PRIMITIVES"]
+    said = "def f():\n    from optgesture.shapes import PRIMITIVES  # here for start-up time\n"
+    assert hidden_imports(said) == []
+    above = "def f():\n    # here for start-up time\n    from a import b\n    import optgesture.x\n"
+    assert hidden_imports(above) == []
+    assert hidden_imports("def f():\n    import numpy\n") == []
+    assert hidden_imports("from optgesture.shapes import PRIMITIVES\n") == []

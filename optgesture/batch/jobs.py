@@ -8,6 +8,7 @@ from pathlib import Path
 
 from optgesture.batch.sweep import Job, check_unique, expand_sweep, is_sweep, make_job
 from optgesture.errors import SweepError
+from optgesture.pipeline.objects import check_files
 from optgesture.spec.load import read_yaml
 
 DEFAULT_LIMIT = 10_000
@@ -44,10 +45,6 @@ def collect(specs: list[str], limit: int | None = DEFAULT_LIMIT) -> list[Job]:
             mesh that does not exist.
 
     """
-    from optgesture.pipeline.objects import (
-        check_files,  # the pipeline's stages: imported when needed
-    )
-
     if not specs:
         raise SweepError("<batch>", "", "no spec given")
     jobs: list[Job] = []

@@ -36,6 +36,7 @@ from typing import Any
 import numpy as np
 
 from optgesture.errors import SpecError, SweepError, short_repr
+from optgesture.pipeline.objects import check_files
 from optgesture.spec import LoadedSpec, spec_from_dict
 from optgesture.spec.load import read_yaml, set_key
 
@@ -157,9 +158,6 @@ def expand_sweep(path: Path, data: dict[str, Any], limit: int | None = None) -> 
     block = _sweep_block(source, data)
     base, base_dir, base_source = _base(source, block, path.resolve().parent)
     keys, axes = _grid(source, block, limit)
-    from optgesture.pipeline.objects import (
-        check_files,  # the pipeline's stages: imported when needed
-    )
 
     prefix = str(block.get("name") or base.get("name") or Path(base_source).stem)
     if "{" in str(block.get("name") or ""):

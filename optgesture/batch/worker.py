@@ -82,6 +82,7 @@ def result_row(result: Any) -> dict[str, Any]:
 
 def run_job(job: Job) -> Outcome:
     """Solve one job (in a worker). Never raises."""
+    # here for start-up time: CasADi (validate imports this package for collect)
     from optgesture.pipeline import solve
     from optgesture.pipeline.document import to_dict_text
 

@@ -16,7 +16,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from optgesture.errors import OptGestureError, TrajectoryFormatError, UnknownNameError
+from optgesture.io.provenance import resolve
 from optgesture.io.samples import SOURCE
+from optgesture.robot.config import find_robot_config, load_robot_config
 
 logger = logging.getLogger(__name__)
 
@@ -45,9 +47,6 @@ def default_action(controller: str) -> str:
 
 def _from_config(doc: Mapping[str, Any]) -> list[dict[str, Any]]:
     """The end-effectors of the document's robot config, as document entries."""
-    from optgesture.io.provenance import resolve
-    from optgesture.robot.config import find_robot_config, load_robot_config
-
     robot = doc.get("robot") if isinstance(doc.get("robot"), Mapping) else {}
     where = resolve(dict(doc)).config or robot.get("name")
     if not where:

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from optgesture.errors import first_line
+from optgesture.io.provenance import resolve
 from optgesture.verify.limits import LIMIT_RTOL, POSITION_ATOL  # verification's own
 
 HASHED = (
@@ -165,9 +166,7 @@ def recheck(doc: Mapping[str, Any], *, allow_urdf_mismatch: bool = False) -> lis
         The failed checks, in that order; empty when the document can be exported.
 
     """
-    import pinocchio as pin
-
-    from optgesture.io.provenance import resolve
+    import pinocchio as pin  # here for start-up time: export's flag check imports this module
 
     failures = [f for f in (hash_failure(doc),) if f is not None]
     found = resolve(dict(doc))

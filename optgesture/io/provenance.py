@@ -70,7 +70,7 @@ def is_bundled(robot: Robot) -> bool:
 
 
 def _locked(robot: Robot) -> dict[str, Any]:
-    from optgesture.robot.model import locked_configuration
+    from optgesture.robot.model import locked_configuration  # here for start-up time: pinocchio
 
     full = robot.full_model
     q_ref = locked_configuration(robot.config, full)

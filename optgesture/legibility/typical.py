@@ -47,6 +47,7 @@ from optgesture.legibility.viewpoint import (
     _remember,
     cached_view,
 )
+from optgesture.shapes import PRIMITIVES, make_primitive
 
 __all__ = ["TIE", "Typical", "typical_view"]
 
@@ -102,8 +103,6 @@ def _references() -> dict[str, np.ndarray]:
     silhouette is one already kept is dropped (:func:`_same`: a sphere keeps one), and a solid
     of revolution is seen once per angle to its axis (upright, it shows the same silhouette).
     """
-    from optgesture.shapes import PRIMITIVES, make_primitive
-
     C = _camera_of(np.array([1.0, 0.0, 0.0])) @ _basis(np.array([1.0, 0.0, 0.0]))
     out = {}
     for name in PRIMITIVES:

@@ -27,6 +27,7 @@ import trimesh
 from scipy import ndimage
 
 from optgesture.readonly import read_only
+from optgesture.shapes import PRIMITIVES, make_primitive
 
 PIXELS = 48
 SAMPLES = 3000
@@ -133,8 +134,6 @@ def _points(mesh: trimesh.Trimesh) -> tuple[np.ndarray, float]:
 @functools.lru_cache(maxsize=1)
 def _references() -> dict[str, list[np.ndarray]]:
     """Normalized silhouettes of every primitive along its three axes."""
-    from optgesture.shapes import PRIMITIVES, make_primitive
-
     out = {}
     for name in PRIMITIVES:
         pts, r = _points(make_primitive(name, {}))
