@@ -1,8 +1,8 @@
 """Module and function sizes (issue 18): no module over 300 lines; no function over 60 lines
 or with more than 7 parameters without a reason written beside its signature.
 
-Checked on the packages already brought within the limits; the others join the list as they
-are. A reason is a comment on the ``def`` line (``def f(  # 9 parameters: ...``).
+Checked on every module of the package. A reason is a comment on the ``def`` line
+(``def f(  # 9 parameters: ...``).
 """
 
 import ast
@@ -13,26 +13,7 @@ import pytest
 from tests.utils import ROOT
 
 PACKAGE = ROOT / "optgesture"
-CHECKED = [
-    *(
-        p
-        for d in (
-            "batch",
-            "collision",
-            "goals",
-            "io",
-            "legibility",
-            "shapes",
-            "spec",
-            "timing",
-            "tune",
-        )
-        for p in sorted((PACKAGE / d).glob("*.py"))
-    ),
-    *(PACKAGE / "robot" / f for f in ("config.py", "model.py", "limits.py")),
-    PACKAGE / "robot" / "config_types.py",
-    PACKAGE / "robot" / "collision_config.py",
-]
+CHECKED = sorted(PACKAGE.rglob("*.py"))  # every module
 MAX_MODULE_LINES = 300
 MAX_FUNCTION_LINES = 60
 MAX_PARAMETERS = 7
