@@ -17,7 +17,7 @@ import pytest
 
 from optgesture.cache import cache_dir
 from optgesture.nlp.solve import optimize
-from optgesture.spec.schema import OptimizationSpec
+from optgesture.spec.optimization import OptimizationSpec
 from tests.utils import ROOT, reachable_goals
 
 _SOLVE = """

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from optgesture.nlp.bounds import collision_slots, joint_bounds, step_bounds
-from optgesture.spec.schema import OptimizationSpec
+from optgesture.spec.optimization import OptimizationSpec
 
 
 def test_joint_bounds_keep_a_margin_inside_the_limits(pr2):

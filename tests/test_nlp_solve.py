@@ -5,7 +5,7 @@ import pytest
 
 from optgesture.errors import SolveError
 from optgesture.nlp.solve import Features, optimize
-from optgesture.spec.schema import OptimizationSpec
+from optgesture.spec.optimization import OptimizationSpec
 
 from .utils import reachable_goals, tracking_errors
 

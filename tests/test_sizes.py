@@ -1,8 +1,8 @@
 """Module and function sizes (issue 18): no module over 300 lines; no function over 60 lines
 or with more than 7 parameters without a reason written beside its signature.
 
-Checked on every module but the spec's (its schema is one 565-line module today). A reason
-is a comment on the ``def`` line (``def f(  # 9 parameters: ...``).
+Checked on every module of the package. A reason is a comment on the ``def`` line
+(``def f(  # 9 parameters: ...``).
 """
 
 import ast
@@ -13,9 +13,7 @@ import pytest
 from tests.utils import ROOT
 
 PACKAGE = ROOT / "optgesture"
-CHECKED = [  # every module; the spec's schema joins when it is split
-    p for p in sorted(PACKAGE.rglob("*.py")) if p.relative_to(PACKAGE).parts[0] != "spec"
-]
+CHECKED = sorted(PACKAGE.rglob("*.py"))  # every module
 MAX_MODULE_LINES = 300
 MAX_FUNCTION_LINES = 60
 MAX_PARAMETERS = 7

@@ -5,7 +5,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from optgesture.spec.schema import TimingSpec
+from optgesture.spec.timing import TimingSpec
 from optgesture.timing.phases import SYNC_TOLERANCE, Schedule
 from optgesture.timing.speech import Speech, Word
 from optgesture.verify import CheckName, stroke_interval, timing_checks

@@ -24,7 +24,7 @@ from optgesture.pipeline.retime import timed_path
 from optgesture.pipeline.terms import Terms
 from optgesture.robot.model import Robot
 from optgesture.spec import LoadedSpec
-from optgesture.spec.schema import OptimizationSpec
+from optgesture.spec.optimization import OptimizationSpec
 from optgesture.stopwatch import stage
 from optgesture.timing import TimedPath
 from optgesture.verify import Check, CheckName, Report, Tolerances, verify, verify_collisions

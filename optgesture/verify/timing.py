@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from optgesture.spec.schema import TimingSpec
+from optgesture.spec.timing import TimingSpec
 from optgesture.timing.phases import SYNC_TOLERANCE, Schedule
 from optgesture.timing.timed import TimedPath
 from optgesture.verify.names import CheckName
