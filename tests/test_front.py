@@ -15,12 +15,8 @@ MODULES = sorted(FRONT.rglob("*.py"))
 # the floors above the front: it ends at the spec, the caller solves it
 ABOVE = (
     "optgesture.pipeline",
-    "optgesture.prepare",
-    "optgesture.retries",
-    "optgesture.degrade",
     "optgesture.verify",
     "optgesture.timing",
-    "optgesture.optimize",
     "optgesture.nlp",
     "optgesture.legibility",
     "optgesture.batch",

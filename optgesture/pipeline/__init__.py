@@ -11,9 +11,9 @@
 - :mod:`~optgesture.pipeline.solve`: :func:`solve`, attempts until one verifies or none is
   left; :mod:`~optgesture.pipeline.result`: :class:`Result`.
 
-It may import every package below it (spec, robot, shapes, goals, depiction, legibility,
-optimize, timing, collision, verify); only io, batch, tune, viz, the front and the CLI import
-it. The names below are imported on first use.
+It may import every package below it (spec, robot, shapes, goals, depiction, front,
+legibility, nlp, timing, collision, verify, io); only batch, tune, viz and the CLI import it
+(tests/test_layers.py). The names below are imported on first use.
 """
 
 from __future__ import annotations

@@ -67,7 +67,7 @@ def to_dict(result: Result, path: str | Path | None = None) -> dict[str, Any]:
         },
         "audience": audience_block(result),
         "fit": fit_block(result),
-        "degradation": list(getattr(result, "degradation", [])),
+        "degradation": list(result.degradation),
         "verification": {
             "passed": result.report.passed,
             "checks": [asdict(c) for c in result.report.checks],
@@ -83,9 +83,9 @@ def to_dict(result: Result, path: str | Path | None = None) -> dict[str, Any]:
 
 def fit_block(result: Result) -> dict[str, Any]:
     """The fitting block: its one-line summary and its steps."""
-    steps = tuple(getattr(result, "fit", ()))
+    steps = result.fit
     return {
-        "summary": summary(steps, getattr(result, "schedule", None)),
+        "summary": summary(steps, result.schedule),
         "steps": [st.to_dict() for st in steps],
     }
 
@@ -125,7 +125,7 @@ def effectors_block(result: Result) -> list[dict[str, Any]]:
 
 def schedule_block(result: Result) -> dict[str, Any]:
     """Phases, sync points and speech of the timing block (empty without a schedule)."""
-    plan = getattr(result, "schedule", None)
+    plan = result.schedule
     if plan is None:
         return {}
     out: dict[str, Any] = {
@@ -147,7 +147,7 @@ def schedule_block(result: Result) -> dict[str, Any]:
 
 def audience_block(result: Result) -> dict[str, Any]:
     """The viewers (eye positions in the base frame [m], weights) and how they combine."""
-    aud = getattr(result, "audience", None)
+    aud = result.audience
     if aud is None:
         return {}
     return {

@@ -6,7 +6,6 @@ re-raised as :class:`~optgesture.errors.SpecError` naming the file and the YAML 
 
 from __future__ import annotations
 
-import logging
 from pathlib import Path
 
 import numpy as np
@@ -31,8 +30,6 @@ from optgesture.shapes import (
 from optgesture.shapes.placed import PlacedObject
 from optgesture.spec import LoadedSpec
 from optgesture.timing.speech import Speech, speech_from_spec
-
-log = logging.getLogger(__name__)
 
 
 def resolve_robot(loaded: LoadedSpec) -> Robot:
