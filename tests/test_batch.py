@@ -549,3 +549,15 @@ def test_the_folder_lock_counts_its_holders_in_one_process(tmp_path):
     assert subprocess.run(probe, capture_output=True).returncode == 1  # still held here
     outer.release()
     assert subprocess.run(probe, capture_output=True, text=True).stdout == "locked\n"
+
+
+def test_importing_the_batch_package_loads_no_solver_library():
+    """Its jobs check their files through the pipeline's stages only when they collect
+    (Pinocchio, Coal and trimesh took `import optgesture.batch` from 0.30 to 1.1 s)."""
+    import subprocess
+    import sys
+
+    code = "import sys, optgesture.batch; print(' '.join(sorted(sys.modules)))"
+    run = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    loaded = {m.split(".")[0] for m in run.stdout.split()}
+    assert not loaded & {"pinocchio", "coal", "trimesh", "casadi"}, sorted(loaded)

@@ -8,7 +8,6 @@ from pathlib import Path
 
 from optgesture.batch.sweep import Job, check_unique, expand_sweep, is_sweep, make_job
 from optgesture.errors import SweepError
-from optgesture.pipeline.objects import check_files
 from optgesture.spec.load import read_yaml
 
 DEFAULT_LIMIT = 10_000
@@ -47,6 +46,10 @@ def collect(specs: list[str], limit: int | None = DEFAULT_LIMIT) -> list[Job]:
     """
     if not specs:
         raise SweepError("<batch>", "", "no spec given")
+    # here for start-up time: the pipeline's stages load Pinocchio, Coal and trimesh, which
+    # `import optgesture.batch` need not (0.30 s, 1.1 s with them)
+    from optgesture.pipeline.objects import check_files
+
     jobs: list[Job] = []
     seen: set[str] = set()
     for arg in specs:

@@ -36,7 +36,6 @@ from typing import Any
 import numpy as np
 
 from optgesture.errors import SpecError, SweepError, short_repr
-from optgesture.pipeline.objects import check_files
 from optgesture.spec import LoadedSpec, spec_from_dict
 from optgesture.spec.load import read_yaml, set_key
 
@@ -167,6 +166,9 @@ def expand_sweep(path: Path, data: dict[str, Any], limit: int | None = None) -> 
             f"is a prefix, not a template ({prefix!r}): problems are named "
             "<name>.<axis>-<value>..., e.g. ball.robot-pr2.duration-4",
         )
+    # here for start-up time: the pipeline's stages load Pinocchio, Coal and trimesh
+    from optgesture.pipeline.objects import check_files
+
     shorts = _short_names(keys)
     jobs = []
     for combo in itertools.product(*axes):
